@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.22)
+project(handloop VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the renderer and tracker are only meaningful optimised.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HANDLOOP_BUILD_TESTS "Build the GoogleTest tests" ON)
+option(HANDLOOP_BUILD_BENCHMARKS "Build the Google Benchmark benchmarks" ON)
+option(HANDLOOP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+add_compile_options(-Wall -Wextra)
+if(HANDLOOP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(embree 3 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(assimp 5 REQUIRED)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel FiltersCore)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+include(GNUInstallDirs)
+
+add_subdirectory(sim)
+add_subdirectory(tools)
+
+if(HANDLOOP_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# Exported CMake package: find_package(handloop) then link handloop::sim.
+include(CMakePackageConfigHelpers)
+install(EXPORT handloopTargets NAMESPACE handloop:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handloop)
+configure_package_config_file(cmake/handloopConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/handloopConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handloop)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/handloopConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/handloopConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/handloopConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handloop)
+install(DIRECTORY meshes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/handloop/meshes)

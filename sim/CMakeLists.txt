@@ -1,0 +1,19 @@
+# handloop::sim: the simulated world (rig, skinning, mesh generation, renderer).
+file(GLOB sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+file(GLOB sim_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+
+add_library(handloop_sim ${sim_sources})
+add_library(handloop::sim ALIAS handloop_sim)
+set_target_properties(handloop_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME handloop_sim)
+target_include_directories(handloop_sim PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/handloop>)
+target_link_libraries(handloop_sim
+  PUBLIC Eigen3::Eigen opencv_core
+  PRIVATE embree opencv_imgproc opencv_imgcodecs assimp::assimp yaml-cpp
+          VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore Threads::Threads)
+
+install(TARGETS handloop_sim EXPORT handloopTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES ${sim_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handloop/sim)

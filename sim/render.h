@@ -1,0 +1,105 @@
+// Embree depth renderer: z-depth, part labels, object ids, normals and incidence.
+//
+// One DepthRenderer holds one dynamic triangle mesh (the hand; its topology is fixed
+// at construction, its vertices change every frame and the BVH is refitted, not
+// rebuilt) and any number of analytic primitives (background planes, occluders).
+// All geometry is given in the camera frame, millimetres.
+//
+// Output is a pure function of the inputs: bitwise identical for any thread count.
+#ifndef HANDLOOP_SIM_RENDER_H_
+#define HANDLOOP_SIM_RENDER_H_
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "sim/camera.h"
+
+namespace handloop::sim {
+
+// Object ids written to RenderedFrame::object_ids.
+enum ObjectId : std::uint8_t {
+  kObjectNone = 0,
+  kObjectHand = 1,
+  kObjectBackground = 2,  // planes
+  kObjectOccluder = 3,    // spheres, boxes, capsules (first; scenes may use 3 + i)
+};
+
+// An analytic shape in the camera frame. Planes are infinite; a plane whose normal
+// faces away from the camera is still hit (both sides are opaque).
+struct Primitive {
+  enum class Type { kPlane, kSphere, kBox, kCapsule };
+  Type type = Type::kSphere;
+  // kPlane: a point on the plane and its normal. kSphere: centre and radius.
+  // kBox: centre, half extents and rotation (box axes in the camera frame).
+  // kCapsule: segment from centre to end, radius.
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d end = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Ones();
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  double radius = 1.0;
+  std::uint8_t object_id = kObjectOccluder;
+};
+
+// Which images Render fills; the rest are left empty (cheaper).
+struct RenderOutputs {
+  bool depth = true;        // depth_mm and depth_16u
+  bool labels = true;       // labels
+  bool object_ids = false;  // object_ids
+  bool normals = false;     // normals and incidence
+};
+
+struct RenderedFrame {
+  cv::Mat depth_mm;    // CV_32F, z depth in mm, 0 = no hit
+  cv::Mat depth_16u;   // CV_16U, round(z) in mm, 0 = no hit or z >= 65535
+  cv::Mat labels;      // CV_8U, hand part label of the hit, 0 = not hand
+  cv::Mat object_ids;  // CV_8U, ObjectId of the hit, 0 = no hit
+  cv::Mat normals;     // CV_32FC3, unit surface normal (camera frame) facing the camera
+  cv::Mat incidence;   // CV_32F, angle between the ray and the normal, radians
+};
+
+// Work counters of the last Render, deterministic.
+struct RenderStats {
+  std::int64_t rays_cast = 0;       // rays sent to Embree
+  std::int64_t hand_hits = 0;       // pixels whose nearest hit is the hand mesh
+  std::int64_t primitive_hits = 0;  // pixels whose nearest hit is a primitive
+};
+
+class DepthRenderer {
+ public:
+  // triangles index vertices [0, num_vertices); triangle_labels gives the part label
+  // of each triangle's vertex (one entry per vertex; the hit pixel takes the label
+  // of the triangle vertex with the largest barycentric weight). threads >= 1.
+  DepthRenderer(const CameraIntrinsics& intrinsics, const std::vector<Eigen::Vector3i>& triangles,
+                int num_vertices, const std::vector<std::uint8_t>& vertex_labels, int threads = 1);
+  ~DepthRenderer();
+  DepthRenderer(const DepthRenderer&) = delete;
+  DepthRenderer& operator=(const DepthRenderer&) = delete;
+
+  // The mesh's vertex buffer, x y z per vertex (stride 3 floats), camera frame, mm.
+  // Write the frame's vertices here, then call CommitVertices before Render.
+  float* MutableVertices();
+  // Refits the BVH to the vertices written since the last commit.
+  void CommitVertices();
+
+  void SetPrimitives(std::vector<Primitive> primitives);
+
+  // Renders every pixel; only rays that can hit the mesh's or a primitive's
+  // projected bounds are cast. Throws std::logic_error if vertices were written but
+  // not committed.
+  void Render(const RenderOutputs& outputs, RenderedFrame* frame);
+
+  const RenderStats& stats() const;
+  const CameraIntrinsics& intrinsics() const;
+
+ private:
+  class Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace handloop::sim
+
+#endif  // HANDLOOP_SIM_RENDER_H_

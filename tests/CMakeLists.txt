@@ -1,0 +1,11 @@
+include(GoogleTest)
+
+# One test program per module; every test carries the CTest label `unit`.
+file(GLOB sim_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*_test.cc)
+add_executable(sim_test ${sim_test_sources})
+target_link_libraries(sim_test PRIVATE handloop_sim GTest::gtest_main GTest::gmock
+  opencv_imgproc opencv_imgcodecs assimp::assimp)
+target_compile_definitions(sim_test PRIVATE
+  HANDLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HANDLOOP_CLI="$<TARGET_FILE:handloop>")
+gtest_discover_tests(sim_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,14 @@
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
+add_executable(handloop ${cli_sources})
+target_link_libraries(handloop PRIVATE handloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json
+  opencv_imgproc opencv_imgcodecs)
+target_include_directories(handloop PRIVATE ${PROJECT_SOURCE_DIR})
+install(TARGETS handloop RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(HANDLOOP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cc)
+  add_executable(handloop_bench ${bench_sources})
+  target_link_libraries(handloop_bench PRIVATE handloop_sim benchmark::benchmark)
+  target_compile_definitions(handloop_bench PRIVATE HANDLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
