@@ -54,42 +54,60 @@ struct RenderOutputs {
 
 struct RenderedFrame {
   cv::Mat depth_mm;    // CV_32F, z depth in mm, 0 = no hit
-  cv::Mat depth_16u;   // CV_16U, round(z) in mm, 0 = no hit or z >= 65535
+  cv::Mat depth_16u;   // CV_16U, round(z) in mm (half up), 0 = no hit or z >= 65535
   cv::Mat labels;      // CV_8U, hand part label of the hit, 0 = not hand
   cv::Mat object_ids;  // CV_8U, ObjectId of the hit, 0 = no hit
   cv::Mat normals;     // CV_32FC3, unit surface normal (camera frame) facing the camera
-  cv::Mat incidence;   // CV_32F, angle between the ray and the normal, radians
+  cv::Mat incidence;   // CV_32F, angle between the reversed ray and the normal, radians
+                       // in [0, pi/2]; 0 = no hit (indistinguishable from head-on:
+                       // use depth or object_ids to tell misses)
 };
 
 // Work counters of the last Render, deterministic.
 struct RenderStats {
-  std::int64_t rays_cast = 0;       // rays sent to Embree
+  std::int64_t rays_cast = 0;       // rays sent to Embree (primitives are not ray cast)
   std::int64_t hand_hits = 0;       // pixels whose nearest hit is the hand mesh
   std::int64_t primitive_hits = 0;  // pixels whose nearest hit is a primitive
 };
 
 class DepthRenderer {
  public:
-  // triangles index vertices [0, num_vertices); triangle_labels gives the part label
-  // of each triangle's vertex (one entry per vertex; the hit pixel takes the label
-  // of the triangle vertex with the largest barycentric weight). threads >= 1.
+  // triangles index vertices [0, num_vertices); vertex_labels gives the part label
+  // of each vertex (one entry per vertex, or empty for an unlabelled mesh); a hit
+  // pixel takes the label of its triangle's vertex with the largest barycentric
+  // weight. threads >= 1 render threads (1: everything on the calling thread); the
+  // output does not depend on it. An empty mesh (no triangles) is allowed: only
+  // primitives are drawn. Throws std::invalid_argument on bad arguments and
+  // std::runtime_error when Embree fails.
   DepthRenderer(const CameraIntrinsics& intrinsics, const std::vector<Eigen::Vector3i>& triangles,
                 int num_vertices, const std::vector<std::uint8_t>& vertex_labels, int threads = 1);
   ~DepthRenderer();
   DepthRenderer(const DepthRenderer&) = delete;
   DepthRenderer& operator=(const DepthRenderer&) = delete;
 
-  // The mesh's vertex buffer, x y z per vertex (stride 3 floats), camera frame, mm.
-  // Write the frame's vertices here, then call CommitVertices before Render.
+  // The mesh's vertex buffer, x y z per vertex (stride 3 floats), camera frame, mm;
+  // it starts zeroed. Write the frame's vertices here, then call CommitVertices
+  // before Render. Every call marks the vertices as written (uncommitted), so call
+  // it each frame rather than keeping the pointer.
   float* MutableVertices();
-  // Refits the BVH to the vertices written since the last commit.
+  // Refits the BVH to the vertices written since the last commit (the first commit
+  // builds it). The mesh is not rebuilt, so keep the topology's triangles small
+  // relative to their motion for good trace speed.
   void CommitVertices();
 
+  // Replaces the primitives. Throws std::invalid_argument naming the first bad one
+  // (non-finite or degenerate parameters, object_id kObjectNone).
   void SetPrimitives(std::vector<Primitive> primitives);
 
   // Renders every pixel; only rays that can hit the mesh's or a primitive's
-  // projected bounds are cast. Throws std::logic_error if vertices were written but
-  // not committed.
+  // projected bounds are cast, the rest are written as misses. Only surfaces in
+  // front of the camera (z > 0) are seen; on equal depth the mesh wins over
+  // primitives and earlier primitives over later ones. The requested images are
+  // (re)allocated only when their size or type is wrong, so they reuse the frame's
+  // buffers: clone an image to keep it past the next Render into the same frame.
+  // Images not requested are released. Throws std::logic_error if the mesh's
+  // vertices were never committed or were written (MutableVertices) since the last
+  // commit.
   void Render(const RenderOutputs& outputs, RenderedFrame* frame);
 
   const RenderStats& stats() const;
