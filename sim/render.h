@@ -57,7 +57,8 @@ struct RenderedFrame {
   cv::Mat depth_16u;   // CV_16U, round(z) in mm (half up), 0 = no hit or z >= 65535
   cv::Mat labels;      // CV_8U, hand part label of the hit, 0 = not hand
   cv::Mat object_ids;  // CV_8U, ObjectId of the hit, 0 = no hit
-  cv::Mat normals;     // CV_32FC3, unit surface normal (camera frame) facing the camera
+  cv::Mat normals;     // CV_32FC3, unit surface normal (camera frame) facing the camera,
+                       // (0, 0, 0) = no hit; the mesh's is its flat triangle normal
   cv::Mat incidence;   // CV_32F, angle between the reversed ray and the normal, radians
                        // in [0, pi/2]; 0 = no hit (indistinguishable from head-on:
                        // use depth or object_ids to tell misses)

@@ -232,7 +232,7 @@ HandRig LoadHandRig(const std::string& path, const RigLoadOptions& options,
 
   Assimp::Importer importer;
   const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_ValidateDataStructure);
+      path, aiProcess_Triangulate | aiProcess_ValidateDataStructure);
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
     throw InputError(where + ": cannot read: " + importer.GetErrorString());
   }

@@ -3,6 +3,9 @@ add_executable(handloop ${cli_sources})
 target_link_libraries(handloop PRIVATE handloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json
   opencv_imgproc opencv_imgcodecs)
 target_include_directories(handloop PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(handloop PRIVATE
+  HANDLOOP_SOURCE_MESH_DIR="${PROJECT_SOURCE_DIR}/meshes"
+  HANDLOOP_INSTALLED_MESH_DIR="${CMAKE_INSTALL_FULL_DATADIR}/handloop/meshes")
 install(TARGETS handloop RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 if(HANDLOOP_BUILD_BENCHMARKS)

@@ -12,12 +12,15 @@ namespace {
 // rigidly weighted to joint.
 void AddBox(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double half_width,
             double half_depth, int joint, HandMesh* mesh) {
+  // Boxes stop short of the joints: exporters merge coincident vertices.
   const Eigen::Vector3d along = (b - a).normalized();
+  const Eigen::Vector3d start = a + 0.5 * along;
+  const Eigen::Vector3d stop = b - 0.5 * along;
   const Eigen::Vector3d depth = Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d side = along.cross(depth).normalized();
   const int base = static_cast<int>(mesh->vertices.size());
   for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d end = (corner & 1) ? b : a;
+    const Eigen::Vector3d end = (corner & 1) ? stop : start;
     const double s = (corner & 2) ? half_width : -half_width;
     const double d = (corner & 4) ? half_depth : -half_depth;
     mesh->vertices.push_back((end + s * side + d * depth).cast<float>());

@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Installs dependencies, builds, and runs every test (CTest; GoogleTest underneath).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash ci/setup.sh
+bash ci/build.sh
+ctest --test-dir build --output-on-failure --parallel "$(nproc)"

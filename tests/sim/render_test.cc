@@ -1,0 +1,766 @@
+#include "sim/render.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "sim/render_primitives.h"
+
+namespace handloop::sim {
+namespace {
+
+constexpr double kDepthTolerance = 0.05;  // mm
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+struct TestMesh {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<Eigen::Vector3i> triangles;
+  std::vector<std::uint8_t> labels;  // per vertex; empty = unlabelled
+};
+
+// A geodesic sphere: every icosahedron face cut into frequency^2 triangles, vertices
+// pushed onto the sphere. Shared edge vertices are found by their exact barycentric
+// key, so the mesh is watertight. 20 frequency^2 triangles, wound outward.
+TestMesh Icosphere(int frequency, double radius, const Eigen::Vector3d& center) {
+  const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
+  const std::array<Eigen::Vector3d, 12> corners = {
+      Eigen::Vector3d(-1, phi, 0), {1, phi, 0},   {-1, -phi, 0}, {1, -phi, 0},
+      {0, -1, phi},                {0, 1, phi},   {0, -1, -phi}, {0, 1, -phi},
+      {phi, 0, -1},                {phi, 0, 1},   {-phi, 0, -1}, {-phi, 0, 1}};
+  const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                            {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                            {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                            {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  TestMesh mesh;
+  std::map<std::array<int, 6>, int> index_of;  // (corner, weight) pairs sorted by corner
+  const auto vertex = [&](const int face[3], int i, int j) {
+    std::array<std::pair<int, int>, 3> terms = {
+        {{face[0], frequency - i - j}, {face[1], i}, {face[2], j}}};
+    std::sort(terms.begin(), terms.end());
+    std::array<int, 6> key;
+    key.fill(-1);
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+    int slot = 0;
+    for (const auto& [corner, weight] : terms) {
+      if (weight == 0) continue;
+      key[slot++] = corner;
+      key[slot++] = weight;
+      point += weight * corners[corner];
+    }
+    const auto [it, inserted] = index_of.emplace(key, static_cast<int>(mesh.vertices.size()));
+    if (inserted) mesh.vertices.push_back(center + radius * point.normalized());
+    return it->second;
+  };
+  for (const auto& face : faces) {
+    for (int i = 0; i < frequency; ++i) {
+      for (int j = 0; i + j < frequency; ++j) {
+        mesh.triangles.emplace_back(vertex(face, i, j), vertex(face, i + 1, j),
+                                    vertex(face, i, j + 1));
+        if (i + j + 1 < frequency) {
+          mesh.triangles.emplace_back(vertex(face, i + 1, j), vertex(face, i + 1, j + 1),
+                                      vertex(face, i, j + 1));
+        }
+      }
+    }
+  }
+  return mesh;
+}
+
+// A rectangle 2 half_width x 2 half_height in the plane through `center` with normal
+// `normal`, as two triangles. Returns the in-plane axes through `axis_u`, `axis_v`.
+TestMesh PlaneQuad(const Eigen::Vector3d& center, const Eigen::Vector3d& normal,
+                   double half_width, double half_height, Eigen::Vector3d* axis_u,
+                   Eigen::Vector3d* axis_v) {
+  const Eigen::Vector3d n = normal.normalized();
+  *axis_u = n.cross(Eigen::Vector3d::UnitY()).normalized();
+  *axis_v = n.cross(*axis_u);
+  TestMesh mesh;
+  for (const auto& [su, sv] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
+    mesh.vertices.push_back(center + su * half_width * *axis_u + sv * half_height * *axis_v);
+  }
+  mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+  return mesh;
+}
+
+void WriteVertices(const std::vector<Eigen::Vector3d>& vertices, DepthRenderer* renderer) {
+  float* out = renderer->MutableVertices();
+  for (size_t i = 0; i < vertices.size(); ++i) {
+    for (int axis = 0; axis < 3; ++axis) out[3 * i + axis] = static_cast<float>(vertices[i][axis]);
+  }
+  renderer->CommitVertices();
+}
+
+std::unique_ptr<DepthRenderer> MakeRenderer(const CameraIntrinsics& intrinsics,
+                                            const TestMesh& mesh, int threads = 1) {
+  auto renderer = std::make_unique<DepthRenderer>(
+      intrinsics, mesh.triangles, static_cast<int>(mesh.vertices.size()), mesh.labels, threads);
+  WriteVertices(mesh.vertices, renderer.get());
+  return renderer;
+}
+
+constexpr RenderOutputs kAllOutputs{true, true, true, true};
+
+// Ray parameter (= z) of the first hit of the ray along `direction` with a sphere,
+// by the geometric construction (not the renderer's quadratic); +inf on a miss.
+// `gap` receives radius^2 minus the squared distance of the centre from the ray.
+double SphereDepth(const Eigen::Vector3d& direction, const Eigen::Vector3d& center,
+                   double radius, double* gap = nullptr) {
+  const Eigen::Vector3d unit = direction.normalized();
+  const double along = unit.dot(center);
+  const double off_axis2 = center.squaredNorm() - along * along;
+  const double remaining = radius * radius - off_axis2;
+  if (gap) *gap = remaining;
+  if (remaining < 0.0) return kInfinity;
+  return (along - std::sqrt(remaining)) * unit.z();
+}
+
+bool BitwiseEqual(const cv::Mat& a, const cv::Mat& b) {
+  if (a.rows != b.rows || a.cols != b.cols || a.type() != b.type()) return false;
+  const size_t row_bytes = a.cols * a.elemSize();
+  for (int y = 0; y < a.rows; ++y) {
+    if (std::memcmp(a.ptr(y), b.ptr(y), row_bytes) != 0) return false;
+  }
+  return true;
+}
+
+void ExpectFramesBitwiseEqual(const RenderedFrame& a, const RenderedFrame& b) {
+  EXPECT_TRUE(BitwiseEqual(a.depth_mm, b.depth_mm));
+  EXPECT_TRUE(BitwiseEqual(a.depth_16u, b.depth_16u));
+  EXPECT_TRUE(BitwiseEqual(a.labels, b.labels));
+  EXPECT_TRUE(BitwiseEqual(a.object_ids, b.object_ids));
+  EXPECT_TRUE(BitwiseEqual(a.normals, b.normals));
+  EXPECT_TRUE(BitwiseEqual(a.incidence, b.incidence));
+}
+
+const Eigen::Vector3d kTiltedPlanePoint(10.0, -5.0, 600.0);
+const Eigen::Vector3d kTiltedPlaneNormal = Eigen::Vector3d(0.25, -0.15, 1.0).normalized();
+
+double PlaneDepth(const Eigen::Vector3d& direction) {
+  return kTiltedPlaneNormal.dot(kTiltedPlanePoint) / kTiltedPlaneNormal.dot(direction);
+}
+
+// The tilted quad seen through `intrinsics`: hits match the ray-plane depth, pixels
+// whose rays pass clearly outside the quad are misses.
+void ExpectTiltedQuadRendered(const CameraIntrinsics& intrinsics) {
+  Eigen::Vector3d axis_u, axis_v;
+  const double half_width = 200.0, half_height = 150.0;
+  const TestMesh quad =
+      PlaneQuad(kTiltedPlanePoint, kTiltedPlaneNormal, half_width, half_height, &axis_u, &axis_v);
+  auto renderer = MakeRenderer(intrinsics, quad);
+  RenderedFrame frame;
+  renderer->Render(RenderOutputs{true, true, true, false}, &frame);
+  ASSERT_EQ(frame.depth_mm.rows, intrinsics.height);
+  ASSERT_EQ(frame.depth_mm.cols, intrinsics.width);
+  int inside = 0, outside = 0;
+  for (int v = 0; v < intrinsics.height; ++v) {
+    for (int u = 0; u < intrinsics.width; ++u) {
+      const Eigen::Vector3d direction = intrinsics.RayDirection(u, v);
+      const double z = PlaneDepth(direction);
+      const Eigen::Vector3d offset = z * direction - kTiltedPlanePoint;
+      const double along_u = std::abs(offset.dot(axis_u)), along_v = std::abs(offset.dot(axis_v));
+      const float depth = frame.depth_mm.at<float>(v, u);
+      // 0.1 mm either side of the edge is left to the float ray-triangle test.
+      if (along_u < half_width - 0.1 && along_v < half_height - 0.1) {
+        ++inside;
+        ASSERT_NEAR(depth, z, kDepthTolerance) << "pixel " << u << "," << v;
+        EXPECT_EQ(frame.depth_16u.at<std::uint16_t>(v, u), std::floor(depth + 0.5));
+        EXPECT_EQ(frame.object_ids.at<std::uint8_t>(v, u), kObjectHand);
+      } else if (along_u > half_width + 0.1 || along_v > half_height + 0.1) {
+        ++outside;
+        ASSERT_EQ(depth, 0.f) << "pixel " << u << "," << v;
+        EXPECT_EQ(frame.depth_16u.at<std::uint16_t>(v, u), 0);
+        EXPECT_EQ(frame.object_ids.at<std::uint8_t>(v, u), kObjectNone);
+      }
+    }
+  }
+  EXPECT_GT(inside, intrinsics.width * intrinsics.height / 10);
+  EXPECT_GT(outside, intrinsics.width * intrinsics.height / 10);
+  EXPECT_EQ(renderer->stats().hand_hits, cv::countNonZero(frame.depth_mm));
+}
+
+TEST(Render, TiltedPlanarMeshMatchesRayPlaneDepth) {
+  ExpectTiltedQuadRendered(CameraIntrinsics{});
+}
+
+TEST(Render, CustomIntrinsicsAreHonoured) {
+  CameraIntrinsics intrinsics;
+  intrinsics.width = 640;
+  intrinsics.height = 480;
+  intrinsics.fx = 520.0;
+  intrinsics.fy = 495.0;
+  intrinsics.cx = 301.5;
+  intrinsics.cy = 250.25;
+  ExpectTiltedQuadRendered(intrinsics);
+
+  // The sphere's centre ray lands on Project(center), off the image centre.
+  const Eigen::Vector3d center(-60.0, 35.0, 500.0);
+  DepthRenderer renderer(intrinsics, {}, 0, {});
+  renderer.SetPrimitives({Primitive{Primitive::Type::kSphere, center, {}, {}, {}, {}, 40.0}});
+  RenderedFrame frame;
+  renderer.Render(RenderOutputs{}, &frame);
+  const Eigen::Vector2d pixel = intrinsics.Project(center);
+  const int u = static_cast<int>(std::lround(pixel.x())), v = static_cast<int>(std::lround(pixel.y()));
+  EXPECT_NEAR(frame.depth_mm.at<float>(v, u),
+              SphereDepth(intrinsics.RayDirection(u, v), center, 40.0), kDepthTolerance);
+  const int radius_pixels = static_cast<int>(40.0 * intrinsics.fx / 500.0);
+  EXPECT_EQ(frame.depth_mm.at<float>(v, u + radius_pixels + 3), 0.f);
+  EXPECT_GT(frame.depth_mm.at<float>(v, u + radius_pixels - 3), 0.f);
+}
+
+TEST(Render, PlanePrimitiveMatchesRayPlaneDepth) {
+  const CameraIntrinsics intrinsics;
+  DepthRenderer renderer(intrinsics, {}, 0, {});
+  Primitive plane;
+  plane.type = Primitive::Type::kPlane;
+  plane.center = kTiltedPlanePoint;
+  plane.normal = 3.0 * kTiltedPlaneNormal;  // any length
+  plane.object_id = kObjectBackground;
+  renderer.SetPrimitives({plane});
+  RenderedFrame frame;
+  renderer.Render(kAllOutputs, &frame);
+  for (int v = 0; v < intrinsics.height; ++v) {
+    for (int u = 0; u < intrinsics.width; ++u) {
+      ASSERT_NEAR(frame.depth_mm.at<float>(v, u), PlaneDepth(intrinsics.RayDirection(u, v)),
+                  kDepthTolerance);
+    }
+  }
+  EXPECT_EQ(cv::countNonZero(frame.object_ids == kObjectBackground), intrinsics.width * intrinsics.height);
+  EXPECT_EQ(cv::countNonZero(frame.labels), 0);
+  EXPECT_EQ(renderer.stats().rays_cast, 0);  // primitives are not ray cast
+  EXPECT_EQ(renderer.stats().primitive_hits, intrinsics.width * intrinsics.height);
+}
+
+TEST(Render, SpherePrimitiveMatchesClosedForm) {
+  const CameraIntrinsics intrinsics;
+  const Eigen::Vector3d center(25.0, -15.0, 420.0);
+  const double radius = 60.0;
+  DepthRenderer renderer(intrinsics, {}, 0, {});
+  Primitive sphere;
+  sphere.center = center;
+  sphere.radius = radius;
+  renderer.SetPrimitives({sphere});
+  RenderedFrame frame;
+  renderer.Render(kAllOutputs, &frame);
+  int hits = 0, skipped = 0;
+  for (int v = 0; v < intrinsics.height; ++v) {
+    for (int u = 0; u < intrinsics.width; ++u) {
+      double gap = 0.0;
+      const double z = SphereDepth(intrinsics.RayDirection(u, v), center, radius, &gap);
+      const float depth = frame.depth_mm.at<float>(v, u);
+      // Both sides decide the silhouette at the pixel centre in double precision;
+      // only rays within rounding of tangent (|gap| ~ 1e-9 mm^2) could disagree.
+      if (std::abs(gap) < 1e-6) {
+        ++skipped;
+      } else if (gap > 0.0) {
+        ++hits;
+        ASSERT_NEAR(depth, z, kDepthTolerance) << "pixel " << u << "," << v;
+        EXPECT_EQ(frame.object_ids.at<std::uint8_t>(v, u), kObjectOccluder);
+      } else {
+        ASSERT_EQ(depth, 0.f) << "pixel " << u << "," << v;
+      }
+    }
+  }
+  EXPECT_EQ(skipped, 0);
+  EXPECT_GT(hits, 5000);
+  EXPECT_EQ(renderer.stats().primitive_hits, hits);
+}
+
+TEST(Render, IcosphereMeshStaysWithinItsChordErrorOfTheSphere) {
+  const CameraIntrinsics intrinsics;
+  const Eigen::Vector3d center(-10.0, 8.0, 450.0);
+  const double radius = 60.0;
+  const TestMesh mesh = Icosphere(24, radius, center);
+  ASSERT_EQ(mesh.triangles.size(), 20u * 24 * 24);
+  // Every triangle lies between the sphere and the ball of radius `inner` (the least
+  // distance from the centre to a triangle's plane).
+  double inner = radius;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    const Eigen::Vector3d& a = mesh.vertices[t[0]];
+    const Eigen::Vector3d n = (mesh.vertices[t[1]] - a).cross(mesh.vertices[t[2]] - a).normalized();
+    inner = std::min(inner, std::abs(n.dot(a - center)));
+  }
+  const double chord_error = radius - inner;
+  ASSERT_LT(chord_error, 0.2);
+  ASSERT_GT(chord_error, 0.0);
+
+  auto renderer = MakeRenderer(intrinsics, mesh);
+  RenderedFrame frame;
+  renderer->Render(RenderOutputs{}, &frame);
+  int checked = 0;
+  for (int v = 0; v < intrinsics.height; ++v) {
+    for (int u = 0; u < intrinsics.width; ++u) {
+      const Eigen::Vector3d direction = intrinsics.RayDirection(u, v);
+      const double outer_z = SphereDepth(direction, center, radius);
+      const double inner_z = SphereDepth(direction, center, inner);
+      const float depth = frame.depth_mm.at<float>(v, u);
+      if (inner_z < kInfinity) {
+        ++checked;
+        ASSERT_GE(depth, outer_z - kDepthTolerance) << "pixel " << u << "," << v;
+        ASSERT_LE(depth, inner_z + kDepthTolerance) << "pixel " << u << "," << v;
+      } else if (outer_z == kInfinity) {
+        ASSERT_EQ(depth, 0.f) << "pixel " << u << "," << v;
+      } else if (depth != 0.f) {  // the fringe between the two balls may go either way
+        ASSERT_GE(depth, outer_z - kDepthTolerance);
+      }
+    }
+  }
+  EXPECT_GT(checked, 3000);
+}
+
+TEST(Render, BoxAndCapsuleMatchClosedFormsAndNearerWins) {
+  const CameraIntrinsics intrinsics;
+  const double angle = 0.4;
+  Primitive box;
+  box.type = Primitive::Type::kBox;
+  box.center = {0.0, 0.0, 500.0};
+  box.half_extents = {80.0, 60.0, 20.0};
+  box.rotation = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  box.object_id = kObjectOccluder;
+  Primitive capsule;
+  capsule.type = Primitive::Type::kCapsule;
+  capsule.center = {-60.0, -90.0, 400.0};
+  capsule.end = {60.0, -90.0, 400.0};
+  capsule.radius = 15.0;
+  capsule.object_id = kObjectOccluder + 1;
+  Primitive ball;
+  ball.center = {0.0, 0.0, 420.0};
+  ball.radius = 20.0;
+  ball.object_id = kObjectOccluder + 2;
+  DepthRenderer renderer(intrinsics, {}, 0, {});
+  renderer.SetPrimitives({box, capsule, ball});
+  RenderedFrame frame;
+  renderer.Render(kAllOutputs, &frame);
+  const int cu = static_cast<int>(intrinsics.cx), cv = static_cast<int>(intrinsics.cy);
+  const auto depth = [&](int u, int v) { return frame.depth_mm.at<float>(v, u); };
+  const auto id = [&](int u, int v) { return frame.object_ids.at<std::uint8_t>(v, u); };
+
+  // The ball in front of the box hides the box's centre.
+  EXPECT_NEAR(depth(cu, cv), 400.0, kDepthTolerance);
+  EXPECT_EQ(id(cu, cv), kObjectOccluder + 2);
+  // Every ray of the centre column that meets the box's front face (normal
+  // R e_z = (sin a, 0, cos a)) does so at z = c_z - h_z / cos a.
+  for (int v : {cv - 20, cv + 20}) {
+    EXPECT_NEAR(depth(cu, v), 500.0 - 20.0 / std::cos(angle), kDepthTolerance) << v;
+    EXPECT_EQ(id(cu, v), kObjectOccluder);
+  }
+  // Past the box's rotated edge: nothing.
+  EXPECT_EQ(depth(cu + 100, cv), 0.f);
+
+  // Capsule body, centre column: the ray (0, t dy, t) is 15 mm from the axis line
+  // y = -90, z = 400 where (t dy + 90)^2 + (t - 400)^2 = 15^2.
+  const int v_body = 68;
+  const double dy = intrinsics.RayDirection(cu, v_body).y();
+  const double a = dy * dy + 1.0, b = 90.0 * dy - 400.0, c = 90.0 * 90.0 + 400.0 * 400.0 - 225.0;
+  const double body_z = (-b - std::sqrt(b * b - a * c)) / a;
+  EXPECT_NEAR(depth(cu, v_body), body_z, kDepthTolerance);
+  EXPECT_EQ(id(cu, v_body), kObjectOccluder + 1);
+  // Beyond the segment's end only the end cap is hit.
+  const Eigen::Vector2d beyond_end = intrinsics.Project({70.0, -90.0, 390.0});
+  const int u_cap = static_cast<int>(std::lround(beyond_end.x()));
+  const int v_cap = static_cast<int>(std::lround(beyond_end.y()));
+  const double cap_z = SphereDepth(intrinsics.RayDirection(u_cap, v_cap), capsule.end, 15.0);
+  ASSERT_LT(cap_z, kInfinity);
+  EXPECT_NEAR(depth(u_cap, v_cap), cap_z, kDepthTolerance);
+  EXPECT_EQ(id(u_cap, v_cap), kObjectOccluder + 1);
+
+  // Mesh against primitives: a quad at z = 450 covering the centre is nearer than
+  // the box but behind the ball; a background plane at 800 fills the rest.
+  Eigen::Vector3d axis_u, axis_v;
+  const TestMesh quad = PlaneQuad({0.0, 0.0, 450.0}, Eigen::Vector3d::UnitZ(), 30.0, 30.0,
+                                  &axis_u, &axis_v);
+  auto with_mesh = MakeRenderer(intrinsics, quad);
+  Primitive background;
+  background.type = Primitive::Type::kPlane;
+  background.center = {0.0, 0.0, 800.0};
+  background.normal = Eigen::Vector3d::UnitZ();
+  background.object_id = kObjectBackground;
+  with_mesh->SetPrimitives({box, capsule, ball, background});
+  with_mesh->Render(kAllOutputs, &frame);
+  EXPECT_EQ(id(cu, cv), kObjectOccluder + 2);  // ball (400) before the quad (450)
+  EXPECT_NEAR(depth(cu, cv), 400.0, kDepthTolerance);
+  const int v_quad = cv + 25;  // below the ball, inside the quad (y = 48.8 at 450 mm? no: 48.8 > 30)
+  const int v_in = cv + 14;    // y = 14 / 230.5 * 450 = 27 mm: inside the quad, outside the ball
+  (void)v_quad;
+  EXPECT_EQ(id(cu, v_in), kObjectHand);
+  EXPECT_NEAR(depth(cu, v_in), 450.0, kDepthTolerance);
+  EXPECT_EQ(id(cu, cv + 20), kObjectOccluder);  // box (~521) past the quad's edge
+  EXPECT_EQ(id(5, 5), kObjectBackground);
+  EXPECT_NEAR(depth(5, 5), 800.0, kDepthTolerance);
+}
+
+TEST(Render, LabelsFollowTheDominantVertex) {
+  const CameraIntrinsics intrinsics;
+  // Two halves of a plane at z = 500 sharing no vertices: left labelled 3, right 7.
+  TestMesh halves;
+  for (int half = 0; half < 2; ++half) {
+    const int first = static_cast<int>(halves.vertices.size());
+    const double x0 = half == 0 ? -100.0 : 0.0;
+    for (int row = 0; row <= 4; ++row) {
+      for (int col = 0; col <= 5; ++col) {
+        halves.vertices.emplace_back(x0 + 20.0 * col, -80.0 + 40.0 * row, 500.0);
+        halves.labels.push_back(half == 0 ? 3 : 7);
+      }
+    }
+    for (int row = 0; row < 4; ++row) {
+      for (int col = 0; col < 5; ++col) {
+        const int corner = first + row * 6 + col;
+        halves.triangles.emplace_back(corner, corner + 1, corner + 7);
+        halves.triangles.emplace_back(corner, corner + 7, corner + 6);
+      }
+    }
+  }
+  auto renderer = MakeRenderer(intrinsics, halves);
+  RenderedFrame frame;
+  renderer->Render(RenderOutputs{true, true, false, false}, &frame);
+  int left = 0, right = 0;
+  for (int v = 0; v < intrinsics.height; ++v) {
+    for (int u = 0; u < intrinsics.width; ++u) {
+      const Eigen::Vector3d point = 500.0 * intrinsics.RayDirection(u, v);
+      const std::uint8_t label = frame.labels.at<std::uint8_t>(v, u);
+      const bool on_mesh = std::abs(point.x()) < 99.5 && std::abs(point.y()) < 79.5;
+      if (!on_mesh) {
+        if (std::abs(point.x()) > 100.5 || std::abs(point.y()) > 80.5) ASSERT_EQ(label, 0);
+      } else if (point.x() < -0.5) {
+        ++left;
+        ASSERT_EQ(label, 3) << "pixel " << u << "," << v;
+      } else if (point.x() > 0.5) {
+        ++right;
+        ASSERT_EQ(label, 7) << "pixel " << u << "," << v;
+      }
+    }
+  }
+  EXPECT_GT(left, 1000);
+  EXPECT_GT(right, 1000);
+
+  // One triangle labelled 1, 2, 3 by vertex: each pixel takes the label of its
+  // largest barycentric weight.
+  TestMesh triangle;
+  triangle.vertices = {{-100.0, -80.0, 500.0}, {100.0, -60.0, 500.0}, {-20.0, 90.0, 500.0}};
+  triangle.triangles = {{0, 1, 2}};
+  triangle.labels = {1, 2, 3};
+  auto single = MakeRenderer(intrinsics, triangle);
+  single->Render(RenderOutputs{true, true, false, false}, &frame);
+  const Eigen::Vector3d& p0 = triangle.vertices[0];
+  const Eigen::Vector3d e1 = triangle.vertices[1] - p0, e2 = triangle.vertices[2] - p0;
+  const double area = e1.x() * e2.y() - e1.y() * e2.x();
+  int checked = 0;
+  for (int v = 0; v < intrinsics.height; ++v) {
+    for (int u = 0; u < intrinsics.width; ++u) {
+      const Eigen::Vector3d q = 500.0 * intrinsics.RayDirection(u, v) - p0;
+      const double w1 = (q.x() * e2.y() - q.y() * e2.x()) / area;
+      const double w2 = (e1.x() * q.y() - e1.y() * q.x()) / area;
+      const std::array<double, 3> w = {1.0 - w1 - w2, w1, w2};
+      if (*std::min_element(w.begin(), w.end()) < 0.01) continue;  // near or off an edge
+      std::array<double, 3> sorted = w;
+      std::sort(sorted.begin(), sorted.end());
+      if (sorted[2] - sorted[1] < 0.01) continue;  // no clear winner
+      const int dominant = static_cast<int>(std::max_element(w.begin(), w.end()) - w.begin());
+      ++checked;
+      ASSERT_EQ(frame.labels.at<std::uint8_t>(v, u), dominant + 1) << "pixel " << u << "," << v;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+
+  // Primitives carry no part label.
+  Primitive ball;
+  ball.center = {-30.0, 0.0, 300.0};
+  ball.radius = 20.0;
+  single->SetPrimitives({ball});
+  single->Render(RenderOutputs{true, true, false, false}, &frame);
+  const Eigen::Vector2d ball_pixel = intrinsics.Project(ball.center);
+  EXPECT_GT(frame.depth_mm.at<float>(ball_pixel.y(), ball_pixel.x()), 0.f);
+  EXPECT_EQ(frame.labels.at<std::uint8_t>(ball_pixel.y(), ball_pixel.x()), 0);
+}
+
+TEST(Render, NormalsAndIncidenceOfATiltedPlane) {
+  const CameraIntrinsics intrinsics;
+  Eigen::Vector3d axis_u, axis_v;
+  const TestMesh quad =
+      PlaneQuad(kTiltedPlanePoint, kTiltedPlaneNormal, 1000.0, 1000.0, &axis_u, &axis_v);
+  auto mesh_renderer = MakeRenderer(intrinsics, quad);
+  Primitive plane;
+  plane.type = Primitive::Type::kPlane;
+  plane.center = kTiltedPlanePoint;
+  plane.normal = kTiltedPlaneNormal;  // faces away: the renderer must turn it around
+  plane.object_id = kObjectBackground;
+  DepthRenderer primitive_renderer(intrinsics, {}, 0, {});
+  primitive_renderer.SetPrimitives({plane});
+  const Eigen::Vector3d facing = -kTiltedPlaneNormal;
+  for (DepthRenderer* renderer : {mesh_renderer.get(), &primitive_renderer}) {
+    RenderedFrame frame;
+    renderer->Render(kAllOutputs, &frame);
+    ASSERT_EQ(frame.normals.type(), CV_32FC3);
+    for (int v = 0; v < intrinsics.height; v += 3) {
+      for (int u = 0; u < intrinsics.width; u += 3) {
+        const Eigen::Vector3d direction = intrinsics.RayDirection(u, v);
+        const cv::Vec3f normal = frame.normals.at<cv::Vec3f>(v, u);
+        for (int axis = 0; axis < 3; ++axis) ASSERT_NEAR(normal[axis], facing[axis], 1e-5);
+        const double expected = std::acos(facing.dot(-direction.normalized()));
+        ASSERT_NEAR(frame.incidence.at<float>(v, u), expected, 1e-5) << u << "," << v;
+      }
+    }
+  }
+
+  // A sphere's normal points from its centre to the hit.
+  Primitive ball;
+  ball.center = {0.0, 0.0, 400.0};
+  ball.radius = 50.0;
+  primitive_renderer.SetPrimitives({ball});
+  RenderedFrame frame;
+  primitive_renderer.Render(kAllOutputs, &frame);
+  for (const auto& [u, v] : {std::pair{160, 120}, {175, 110}, {150, 135}}) {
+    const Eigen::Vector3d direction = intrinsics.RayDirection(u, v);
+    const Eigen::Vector3d expected =
+        (SphereDepth(direction, ball.center, ball.radius) * direction - ball.center) / ball.radius;
+    const cv::Vec3f normal = frame.normals.at<cv::Vec3f>(v, u);
+    for (int axis = 0; axis < 3; ++axis) EXPECT_NEAR(normal[axis], expected[axis], 1e-5);
+  }
+}
+
+// A deformed copy of the sphere: moved, squashed and rippled.
+std::vector<Eigen::Vector3d> Deformed(const TestMesh& mesh, const Eigen::Vector3d& center) {
+  std::vector<Eigen::Vector3d> moved;
+  for (const Eigen::Vector3d& p : mesh.vertices) {
+    const Eigen::Vector3d local = p - center;
+    const double ripple = 1.0 + 0.05 * std::sin(3.0 * std::atan2(local.y(), local.x()));
+    moved.push_back(center + Eigen::Vector3d(25.0, -12.0, -30.0) +
+                    ripple * Eigen::Vector3d(local.x() * 1.1, local.y() * 0.9, local.z()));
+  }
+  return moved;
+}
+
+TEST(Render, RefitEqualsAFreshBuildAndUncommittedWritesThrow) {
+  const CameraIntrinsics intrinsics;
+  const Eigen::Vector3d center(0.0, 0.0, 450.0);
+  TestMesh mesh = Icosphere(16, 60.0, center);
+  for (const Eigen::Vector3d& p : mesh.vertices) mesh.labels.push_back(p.y() < 0.0 ? 4 : 9);
+  const std::vector<Eigen::Vector3d> moved = Deformed(mesh, center);
+
+  auto refitted = MakeRenderer(intrinsics, mesh);
+  RenderedFrame before;
+  refitted->Render(kAllOutputs, &before);
+  WriteVertices(moved, refitted.get());
+  RenderedFrame after_refit;
+  refitted->Render(kAllOutputs, &after_refit);
+
+  TestMesh fresh_mesh = mesh;
+  fresh_mesh.vertices = moved;
+  auto fresh = MakeRenderer(intrinsics, fresh_mesh);
+  RenderedFrame fresh_frame;
+  fresh->Render(kAllOutputs, &fresh_frame);
+
+  ExpectFramesBitwiseEqual(after_refit, fresh_frame);
+  EXPECT_EQ(refitted->stats().rays_cast, fresh->stats().rays_cast);
+  EXPECT_EQ(refitted->stats().hand_hits, fresh->stats().hand_hits);
+  EXPECT_FALSE(BitwiseEqual(before.depth_mm, after_refit.depth_mm));  // it did move
+
+  refitted->MutableVertices();
+  EXPECT_THROW(refitted->Render(kAllOutputs, &after_refit), std::logic_error);
+  refitted->CommitVertices();
+  EXPECT_NO_THROW(refitted->Render(kAllOutputs, &after_refit));
+
+  DepthRenderer never_committed(intrinsics, mesh.triangles,
+                                static_cast<int>(mesh.vertices.size()), mesh.labels);
+  EXPECT_THROW(never_committed.Render(kAllOutputs, &after_refit), std::logic_error);
+}
+
+TEST(Render, BitwiseDeterministicAcrossRunsAndThreadCounts) {
+  CameraIntrinsics intrinsics;
+  intrinsics.width = 640;
+  intrinsics.height = 480;
+  intrinsics.fx = 449.004;
+  intrinsics.fy = 460.988;
+  intrinsics.cx = 320.0;
+  intrinsics.cy = 240.0;
+  const Eigen::Vector3d center(10.0, 5.0, 420.0);
+  TestMesh mesh = Icosphere(20, 60.0, center);
+  for (const Eigen::Vector3d& p : mesh.vertices) {
+    mesh.labels.push_back(static_cast<std::uint8_t>(1 + (p.x() > center.x()) + 2 * (p.y() > center.y())));
+  }
+  const std::vector<Eigen::Vector3d> moved = Deformed(mesh, center);
+  std::vector<Primitive> primitives(4);
+  primitives[0].type = Primitive::Type::kPlane;
+  primitives[0].center = {0.0, 0.0, 700.0};
+  primitives[0].normal = {0.1, -0.2, 1.0};
+  primitives[0].object_id = kObjectBackground;
+  primitives[1].type = Primitive::Type::kBox;
+  primitives[1].center = {-90.0, 40.0, 520.0};
+  primitives[1].half_extents = {40.0, 30.0, 25.0};
+  primitives[1].rotation =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, 2.0, 0.5).normalized()).toRotationMatrix();
+  primitives[2].type = Primitive::Type::kCapsule;
+  primitives[2].center = {40.0, -50.0, 380.0};
+  primitives[2].end = {90.0, 10.0, 460.0};
+  primitives[2].radius = 12.0;
+  primitives[2].object_id = kObjectOccluder + 1;
+  primitives[3].center = {60.0, 60.0, 400.0};
+  primitives[3].radius = 25.0;
+  primitives[3].object_id = kObjectOccluder + 2;
+
+  std::vector<RenderedFrame> frames;
+  std::vector<RenderStats> stats;
+  for (int threads : {1, 2, 3}) {
+    auto renderer = MakeRenderer(intrinsics, mesh, threads);
+    renderer->SetPrimitives(primitives);
+    RenderedFrame first;
+    renderer->Render(kAllOutputs, &first);
+    WriteVertices(moved, renderer.get());
+    for (int repeat = 0; repeat < 2; ++repeat) {
+      frames.emplace_back();
+      renderer->Render(kAllOutputs, &frames.back());
+      stats.push_back(renderer->stats());
+    }
+  }
+  ASSERT_GT(stats[0].hand_hits, 10000);
+  ASSERT_GT(stats[0].primitive_hits, 100000);
+  ASSERT_EQ(cv::countNonZero(frames[0].object_ids == kObjectOccluder + 1) > 0, true);
+  for (size_t i = 1; i < frames.size(); ++i) {
+    SCOPED_TRACE(i);
+    ExpectFramesBitwiseEqual(frames[0], frames[i]);
+    EXPECT_EQ(stats[i].rays_cast, stats[0].rays_cast);
+    EXPECT_EQ(stats[i].hand_hits, stats[0].hand_hits);
+    EXPECT_EQ(stats[i].primitive_hits, stats[0].primitive_hits);
+  }
+}
+
+TEST(Render, CastsOnlyRaysThatCanHit) {
+  const CameraIntrinsics intrinsics;
+  const int pixels = intrinsics.width * intrinsics.height;
+  auto renderer = MakeRenderer(intrinsics, Icosphere(8, 20.0, {30.0, -20.0, 500.0}));
+  RenderedFrame frame;
+  renderer->Render(RenderOutputs{}, &frame);
+  const RenderStats& stats = renderer->stats();
+  EXPECT_GT(stats.hand_hits, 200);  // ~pi (20 * 224.5 / 500)^2 = 254 pixels
+  EXPECT_EQ(stats.hand_hits, cv::countNonZero(frame.depth_mm));
+  EXPECT_GE(stats.rays_cast, stats.hand_hits);
+  // The projected box of the sphere's bounds: about 20 x 20 pixels.
+  EXPECT_LT(stats.rays_cast, pixels / 100);
+
+  // Behind the camera: nothing is traced at all.
+  auto behind = MakeRenderer(intrinsics, Icosphere(8, 20.0, {0.0, 0.0, -100.0}));
+  behind->Render(RenderOutputs{}, &frame);
+  EXPECT_EQ(behind->stats().rays_cast, 0);
+  EXPECT_EQ(cv::countNonZero(frame.depth_mm), 0);
+}
+
+TEST(Render, ReusesBuffersAndReleasesUnrequestedImages) {
+  const CameraIntrinsics intrinsics;
+  auto renderer = MakeRenderer(intrinsics, Icosphere(8, 40.0, {0.0, 0.0, 400.0}));
+  RenderedFrame frame;
+  renderer->Render(kAllOutputs, &frame);
+  const uchar* depth_buffer = frame.depth_mm.data;
+  renderer->Render(RenderOutputs{true, false, false, false}, &frame);
+  EXPECT_EQ(frame.depth_mm.data, depth_buffer);
+  EXPECT_TRUE(frame.labels.empty());
+  EXPECT_TRUE(frame.object_ids.empty());
+  EXPECT_TRUE(frame.normals.empty());
+  EXPECT_TRUE(frame.incidence.empty());
+  EXPECT_EQ(frame.depth_16u.type(), CV_16U);
+}
+
+TEST(Render, Depth16RoundsToMillimetresAndDropsOutOfRange) {
+  const CameraIntrinsics intrinsics;
+  DepthRenderer renderer(intrinsics, {}, 0, {});
+  RenderedFrame frame;
+  for (const auto& [z, expected] :
+       {std::pair{1234.4, 1234}, {1234.6, 1235}, {65534.4, 65534}, {70000.0, 0}}) {
+    Primitive plane;
+    plane.type = Primitive::Type::kPlane;
+    plane.center = {0.0, 0.0, z};
+    plane.normal = Eigen::Vector3d::UnitZ();
+    plane.object_id = kObjectBackground;
+    renderer.SetPrimitives({plane});
+    renderer.Render(RenderOutputs{}, &frame);
+    EXPECT_NEAR(frame.depth_mm.at<float>(10, 10), z, 1e-2 * z / 1000.0);
+    EXPECT_EQ(frame.depth_16u.at<std::uint16_t>(10, 10), expected) << z;
+  }
+}
+
+TEST(Render, RejectsBadInput) {
+  const CameraIntrinsics intrinsics;
+  const std::vector<Eigen::Vector3i> triangle = {{0, 1, 2}};
+  EXPECT_THROW(DepthRenderer(intrinsics, triangle, 2, {}), std::invalid_argument);
+  EXPECT_THROW(DepthRenderer(intrinsics, triangle, 3, {1, 2}), std::invalid_argument);
+  EXPECT_THROW(DepthRenderer(intrinsics, triangle, 3, {}, 0), std::invalid_argument);
+  CameraIntrinsics no_focal = intrinsics;
+  no_focal.fx = 0.0;
+  EXPECT_THROW(DepthRenderer(no_focal, triangle, 3, {}), std::invalid_argument);
+
+  DepthRenderer renderer(intrinsics, triangle, 3, {});
+  Primitive flat;
+  flat.radius = 0.0;
+  EXPECT_THROW(renderer.SetPrimitives({flat}), std::invalid_argument);
+  Primitive skewed;
+  skewed.type = Primitive::Type::kBox;
+  skewed.rotation(0, 1) = 0.5;
+  EXPECT_THROW(renderer.SetPrimitives({skewed}), std::invalid_argument);
+  Primitive no_normal;
+  no_normal.type = Primitive::Type::kPlane;
+  no_normal.normal.setZero();
+  EXPECT_THROW(renderer.SetPrimitives({no_normal}), std::invalid_argument);
+  Primitive unnamed;
+  unnamed.object_id = kObjectNone;
+  EXPECT_THROW(renderer.SetPrimitives({unnamed}), std::invalid_argument);
+}
+
+TEST(RenderPrimitives, ProjectedBoundsHandleTheCameraPlane) {
+  const CameraIntrinsics intrinsics;
+  using internal::ProjectedBounds;
+  const internal::PixelRect in_front =
+      ProjectedBounds(intrinsics, {-10.0, -10.0, 390.0}, {10.0, 10.0, 410.0});
+  // x: 160 +- 224.502 * 10 / 390 = 160 +- 5.76 -> pixels 155..165.
+  EXPECT_EQ(in_front.x0, 155);
+  EXPECT_EQ(in_front.x1, 166);
+  EXPECT_EQ(in_front.y0, 115);
+  EXPECT_EQ(in_front.y1, 126);
+  const internal::PixelRect straddling =
+      ProjectedBounds(intrinsics, {-10.0, -10.0, -5.0}, {10.0, 10.0, 10.0});
+  EXPECT_EQ(straddling.x1 - straddling.x0, intrinsics.width);
+  EXPECT_EQ(straddling.y1 - straddling.y0, intrinsics.height);
+  EXPECT_TRUE(ProjectedBounds(intrinsics, {-10.0, -10.0, -50.0}, {10.0, 10.0, -1.0}).Empty());
+  EXPECT_TRUE(ProjectedBounds(intrinsics, {1.0, 0.0, 10.0}, {0.0, 1.0, 20.0}).Empty());
+  EXPECT_TRUE(
+      ProjectedBounds(intrinsics, {5000.0, -10.0, 100.0}, {5100.0, 10.0, 110.0}).Empty());
+}
+
+TEST(RenderPrimitives, CameraInsideAShapeSeesItsInside) {
+  const Eigen::Vector3d forward(0.0, 0.0, 1.0);
+  Primitive sphere;
+  sphere.center = {0.0, 0.0, 10.0};
+  sphere.radius = 50.0;
+  EXPECT_NEAR(internal::PreparedPrimitive(sphere).Intersect(forward), 60.0, 1e-9);
+  Primitive box;
+  box.type = Primitive::Type::kBox;
+  box.half_extents = {10.0, 10.0, 30.0};
+  EXPECT_NEAR(internal::PreparedPrimitive(box).Intersect(forward), 30.0, 1e-9);
+  Primitive capsule;
+  capsule.type = Primitive::Type::kCapsule;
+  capsule.center = {0.0, 0.0, -20.0};
+  capsule.end = {0.0, 0.0, 20.0};
+  capsule.radius = 5.0;
+  const internal::PreparedPrimitive prepared(capsule);
+  EXPECT_NEAR(prepared.Intersect(forward), 25.0, 1e-9);
+  EXPECT_NEAR(prepared.Intersect({1.0, 0.0, 1.0}), 5.0 / std::sqrt(2.0) * 1.0, 1e-9);
+  // Behind the camera: no hit.
+  Primitive behind;
+  behind.center = {0.0, 0.0, -100.0};
+  behind.radius = 10.0;
+  EXPECT_EQ(internal::PreparedPrimitive(behind).Intersect(forward), kInfinity);
+  // Normals face the camera, also from inside.
+  const Eigen::Vector3d normal =
+      internal::PreparedPrimitive(sphere).Normal(60.0 * forward, forward);
+  EXPECT_NEAR(normal.z(), -1.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace handloop::sim

@@ -1,0 +1,29 @@
+// Subcommands of the handloop program. Each Add*Command registers its options on the
+// parent app and returns the function that runs it after a successful parse.
+//
+// Exit codes of the program: 0 ok, 1 a check failed, 2 bad input or usage. A command
+// signals bad input by throwing sim::InputError.
+#ifndef HANDLOOP_TOOLS_CLI_COMMANDS_H_
+#define HANDLOOP_TOOLS_CLI_COMMANDS_H_
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+namespace handloop::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitCheckFailed = 1;
+inline constexpr int kExitBadInput = 2;
+
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+Command AddMeshCommand(CLI::App& parent);
+Command AddRenderCommand(CLI::App& parent);
+Command AddDemoCommand(CLI::App& parent);
+
+}  // namespace handloop::cli
+
+#endif  // HANDLOOP_TOOLS_CLI_COMMANDS_H_

@@ -1,0 +1,181 @@
+// handloop render and handloop demo: render posed hands to depth, labels and previews.
+#include <filesystem>
+#include <iostream>
+
+#include "sim/hand_pose.h"
+#include "sim/input_error.h"
+#include "tools/cli/commands.h"
+#include "tools/cli/render_job.h"
+
+
+namespace handloop::cli {
+namespace {
+
+constexpr double kDegree = M_PI / 180.0;
+
+// The default right hand: from the source tree when run from a build, else installed.
+std::string DefaultMeshPath() {
+  const std::filesystem::path source = std::filesystem::path(HANDLOOP_SOURCE_MESH_DIR) / "hand_right.glb";
+  if (std::filesystem::exists(source)) return source.string();
+  return (std::filesystem::path(HANDLOOP_INSTALLED_MESH_DIR) / "hand_right.glb").string();
+}
+
+struct SceneOptions {
+  std::string position_mm = "0,0,400";
+  std::string rotation_deg = "0,0,0";
+  double wall_mm = 0.0;
+  std::vector<std::string> spheres;
+  int threads = 1;
+  bool overwrite = false;
+  std::string out;
+};
+
+void AddSceneOptions(CLI::App* app, SceneOptions* options) {
+  app->add_option("--position-mm", options->position_mm, "Wrist position in the world, X,Y,Z")
+      ->capture_default_str();
+  app->add_option("--rotation-deg", options->rotation_deg,
+                  "Hand orientation in the world, Euler RX,RY,RZ (R = Rz Ry Rx)")
+      ->capture_default_str();
+  app->add_option("--wall-mm", options->wall_mm,
+                  "Add a background plane facing the camera at this world z (0 = none)")
+      ->check(CLI::NonNegativeNumber);
+  app->add_option("--sphere", options->spheres, "Add an occluding sphere X,Y,Z,R in mm (repeatable)");
+  app->add_option("--threads", options->threads, "Render threads")->capture_default_str()->check(CLI::Range(1, 64));
+  app->add_flag("--overwrite", options->overwrite, "Replace an existing output directory");
+  app->add_option("--out", options->out, "Output directory")->required();
+}
+
+std::vector<sim::Primitive> ScenePrimitives(const SceneOptions& options) {
+  std::vector<sim::Primitive> primitives;
+  if (options.wall_mm > 0.0) {
+    sim::Primitive wall;
+    wall.type = sim::Primitive::Type::kPlane;
+    wall.center = Eigen::Vector3d(0, 0, options.wall_mm);
+    wall.normal = -Eigen::Vector3d::UnitZ();
+    wall.object_id = sim::kObjectBackground;
+    primitives.push_back(wall);
+  }
+  for (const std::string& text : options.spheres) {
+    const size_t last = text.rfind(',');
+    sim::Primitive sphere;
+    sphere.type = sim::Primitive::Type::kSphere;
+    sphere.center = ParseTriple(text.substr(0, last), "--sphere");
+    try {
+      sphere.radius = last == std::string::npos ? 0.0 : std::stod(text.substr(last + 1));
+    } catch (const std::exception&) {
+      sphere.radius = 0.0;
+    }
+    if (!(sphere.radius > 0.0)) throw sim::InputError("--sphere '" + text + "': expected X,Y,Z,R with R > 0");
+    primitives.push_back(sphere);
+  }
+  return primitives;
+}
+
+sim::HandPose PlacedPose(const sim::HandPose& articulation, const SceneOptions& options) {
+  sim::HandPose pose = articulation;
+  const Eigen::Vector3d position = ParseTriple(options.position_mm, "--position-mm");
+  const Eigen::Vector3d rotation = ParseTriple(options.rotation_deg, "--rotation-deg") * kDegree;
+  for (int i = 0; i < 3; ++i) {
+    pose.dofs[i] = position[i];
+    pose.dofs[3 + i] = rotation[i];
+  }
+  return pose;
+}
+
+int RunJob(RenderJob job, const SceneOptions& scene) {
+  StagedDirectory output(scene.out, scene.overwrite);
+  WriteRenderJob(job, output);
+  output.Commit();
+  std::cout << "wrote " << job.frames.size() << " frames to " << scene.out << "\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+Command AddRenderCommand(CLI::App& parent) {
+  struct Options {
+    RigOptions rig;
+    CameraOptions camera;
+    SceneOptions scene;
+    std::string pose = "open";
+    std::vector<std::string> dofs;
+    int frames = 1;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* app = parent.add_subcommand(
+      "render", "Render a posed hand: 16-bit depth, part labels, a shaded preview and frames.jsonl");
+  AddRigOptions(app, &options->rig, true);
+  app->add_option("--pose", options->pose, "Named pose")->capture_default_str();
+  app->add_option("--dof", options->dofs,
+                  "Set one DOF, NAME=VALUE in degrees (mm for global_t*), after --pose (repeatable); "
+                  "values outside the anatomical limits are refused");
+  app->add_option("--frames", options->frames, "Number of frames (the same static scene)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  AddCameraOptions(app, &options->camera);
+  AddSceneOptions(app, &options->scene);
+  return {app, [options] {
+            // Validate every input before anything is written.
+            sim::HandPose articulation = sim::NamedPoseOrThrow(options->pose);
+            for (const std::string& assignment : options->dofs) {
+              const size_t equals = assignment.find('=');
+              if (equals == std::string::npos) {
+                throw sim::InputError("--dof '" + assignment + "': expected NAME=VALUE");
+              }
+              sim::SetDofFromText(assignment.substr(0, equals), assignment.substr(equals + 1),
+                                  &articulation);
+            }
+            const sim::HandRig rig = LoadRig(options->rig);
+            RenderJob job;
+            job.mesh_path = options->rig.mesh_path;
+            job.rig = &rig;
+            job.intrinsics = options->camera.intrinsics;
+            job.threads = options->scene.threads;
+            RenderFrame frame;
+            frame.pose_name = options->pose;
+            frame.scene.hand_pose = PlacedPose(articulation, options->scene);
+            frame.scene.camera_from_world = CameraFromWorld(options->camera);
+            frame.scene.primitives = ScenePrimitives(options->scene);
+            job.frames.assign(options->frames, frame);
+            return RunJob(std::move(job), options->scene);
+          }};
+}
+
+Command AddDemoCommand(CLI::App& parent) {
+  struct Options {
+    RigOptions rig;
+    CameraOptions camera;
+    SceneOptions scene;
+  };
+  auto options = std::make_shared<Options>();
+  options->rig.mesh_path = DefaultMeshPath();
+  options->scene.out = "out/demo";
+  options->scene.wall_mm = 650.0;
+  CLI::App* app = parent.add_subcommand(
+      "demo", "Render the default hand in every named pose, one frame each, in front of a wall");
+  AddRigOptions(app, &options->rig, false);
+  AddCameraOptions(app, &options->camera);
+  AddSceneOptions(app, &options->scene);
+  app->get_option("--out")->required(false)->capture_default_str();
+  app->get_option("--mesh")->capture_default_str();
+  app->get_option("--wall-mm")->capture_default_str();
+  return {app, [options] {
+            const sim::HandRig rig = LoadRig(options->rig);
+            RenderJob job;
+            job.mesh_path = options->rig.mesh_path;
+            job.rig = &rig;
+            job.intrinsics = options->camera.intrinsics;
+            job.threads = options->scene.threads;
+            for (const std::string& name : sim::NamedPoseNames()) {
+              RenderFrame frame;
+              frame.pose_name = name;
+              frame.scene.hand_pose = PlacedPose(sim::NamedPoseOrThrow(name), options->scene);
+              frame.scene.camera_from_world = CameraFromWorld(options->camera);
+              frame.scene.primitives = ScenePrimitives(options->scene);
+              job.frames.push_back(frame);
+            }
+            return RunJob(std::move(job), options->scene);
+          }};
+}
+
+}  // namespace handloop::cli

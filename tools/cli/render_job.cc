@@ -1,0 +1,150 @@
+#include "tools/cli/render_job.h"
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "sim/input_error.h"
+#include "sim/preview.h"
+#include "sim/rig_io.h"
+
+namespace handloop::cli {
+namespace {
+
+constexpr double kDegree = M_PI / 180.0;
+
+std::string FrameFileName(int frame) {
+  char name[32];
+  std::snprintf(name, sizeof(name), "%06d.png", frame);
+  return name;
+}
+
+void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
+  if (!cv::imwrite(path.string(), image)) {
+    throw sim::InputError("cannot write '" + path.string() + "'");
+  }
+}
+
+nlohmann::json PoseJson(const std::string& name, const sim::HandPose& pose) {
+  nlohmann::json dofs = nlohmann::json::object();
+  for (int dof = 0; dof < sim::kNumDofs; ++dof) {
+    dofs[std::string(sim::GetDofInfo(dof).name)] = pose.dofs[dof];
+  }
+  return {{"name", name}, {"dofs", dofs}};
+}
+
+nlohmann::json MatrixJson(const Eigen::Isometry3d& transform) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) {
+    rows.push_back({transform(r, 0), transform(r, 1), transform(r, 2), transform(r, 3)});
+  }
+  return rows;
+}
+
+nlohmann::json FrameJson(const RenderJob& job, int index, const sim::FrameGroundTruth& truth) {
+  const RenderFrame& frame = job.frames[index];
+  nlohmann::json keypoints_camera = nlohmann::json::array();
+  nlohmann::json keypoints_pixels = nlohmann::json::array();
+  for (int k = 0; k < sim::kNumKeypoints; ++k) {
+    const Eigen::Vector3d& p = truth.keypoints_camera[k];
+    keypoints_camera.push_back({p.x(), p.y(), p.z()});
+    keypoints_pixels.push_back({truth.keypoints_pixels[k].x(), truth.keypoints_pixels[k].y()});
+  }
+  const sim::CameraIntrinsics& in = job.intrinsics;
+  return {{"frame", index},
+          {"depth", "depth/" + FrameFileName(index)},
+          {"labels", "labels/" + FrameFileName(index)},
+          {"preview", "preview/" + FrameFileName(index)},
+          {"mesh", job.mesh_path},
+          {"units", "mm, rad; keypoints in the common 21-point order"},
+          {"pose_world", PoseJson(frame.pose_name, frame.scene.hand_pose)},
+          {"camera_from_world", MatrixJson(frame.scene.camera_from_world)},
+          {"intrinsics",
+           {{"width", in.width}, {"height", in.height}, {"fx", in.fx}, {"fy", in.fy},
+            {"cx", in.cx}, {"cy", in.cy}}},
+          {"keypoints_camera_mm", keypoints_camera},
+          {"keypoints_pixels", keypoints_pixels}};
+}
+
+}  // namespace
+
+void AddRigOptions(CLI::App* app, RigOptions* options, bool mesh_required) {
+  auto* mesh = app->add_option("--mesh", options->mesh_path,
+                               "Skinned hand mesh (glTF, FBX, Collada, ...)");
+  if (mesh_required) mesh->required();
+  app->add_option("--side", options->side, "left or right (default: from the file's names)")
+      ->check(CLI::IsMember({"left", "right"}));
+  app->add_option("--units", options->units, "Mesh units m, cm or mm (default: detected)")
+      ->check(CLI::IsMember({"m", "cm", "mm"}));
+  app->add_option("--joint-map", options->joint_map, "YAML file mapping bone names to joints");
+}
+
+sim::HandRig LoadRig(const RigOptions& options) {
+  sim::RigLoadOptions load;
+  if (!options.side.empty()) load.side = options.side == "left" ? sim::Side::kLeft : sim::Side::kRight;
+  if (options.units == "m") load.millimetres_per_unit = 1000.0;
+  if (options.units == "cm") load.millimetres_per_unit = 10.0;
+  if (options.units == "mm") load.millimetres_per_unit = 1.0;
+  load.joint_map_file = options.joint_map;
+  return sim::LoadHandRig(options.mesh_path, load);
+}
+
+void AddCameraOptions(CLI::App* app, CameraOptions* options) {
+  sim::CameraIntrinsics& in = options->intrinsics;
+  app->add_option("--width", in.width, "Image width in pixels")->capture_default_str()->check(CLI::Range(8, 8192));
+  app->add_option("--height", in.height, "Image height in pixels")->capture_default_str()->check(CLI::Range(8, 8192));
+  app->add_option("--fx", in.fx, "Focal length x, pixels")->capture_default_str()->check(CLI::PositiveNumber);
+  app->add_option("--fy", in.fy, "Focal length y, pixels")->capture_default_str()->check(CLI::PositiveNumber);
+  app->add_option("--cx", in.cx, "Principal point x, pixels")->capture_default_str();
+  app->add_option("--cy", in.cy, "Principal point y, pixels")->capture_default_str();
+  app->add_option("--camera-position-mm", options->position_mm, "Camera centre in the world, X,Y,Z")
+      ->capture_default_str();
+  app->add_option("--camera-rotation-deg", options->rotation_deg,
+                  "Camera orientation in the world, Euler RX,RY,RZ (R = Rz Ry Rx)")
+      ->capture_default_str();
+}
+
+Eigen::Vector3d ParseTriple(const std::string& text, const std::string& option) {
+  std::istringstream stream(text);
+  Eigen::Vector3d value;
+  char comma1 = 0, comma2 = 0;
+  stream >> value.x() >> comma1 >> value.y() >> comma2 >> value.z();
+  if (!stream || comma1 != ',' || comma2 != ',' || !stream.eof() || !value.allFinite()) {
+    throw sim::InputError(option + ": '" + text + "' is not three numbers X,Y,Z");
+  }
+  return value;
+}
+
+Eigen::Isometry3d CameraFromWorld(const CameraOptions& options) {
+  const Eigen::Vector3d position = ParseTriple(options.position_mm, "--camera-position-mm");
+  const Eigen::Vector3d rotation = ParseTriple(options.rotation_deg, "--camera-rotation-deg") * kDegree;
+  Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
+  world_from_camera.linear() = sim::EulerXyzToMatrix(rotation.x(), rotation.y(), rotation.z());
+  world_from_camera.translation() = position;
+  return world_from_camera.inverse();
+}
+
+void WriteRenderJob(const RenderJob& job, const StagedDirectory& output) {
+  sim::HandFrameRenderer renderer(*job.rig, job.intrinsics, job.threads);
+  sim::RenderOutputs outputs;
+  outputs.object_ids = true;
+  outputs.normals = true;
+  const auto depth_dir = output.Subdirectory("depth");
+  const auto labels_dir = output.Subdirectory("labels");
+  const auto preview_dir = output.Subdirectory("preview");
+  std::ofstream frames(output.path() / "frames.jsonl");
+  sim::RenderedFrame frame;
+  for (int index = 0; index < static_cast<int>(job.frames.size()); ++index) {
+    const sim::FrameGroundTruth truth = renderer.Render(job.frames[index].scene, outputs, &frame);
+    WritePng(depth_dir / FrameFileName(index), frame.depth_16u);
+    WritePng(labels_dir / FrameFileName(index), frame.labels);
+    WritePng(preview_dir / FrameFileName(index), sim::MakePreview(frame));
+    frames << FrameJson(job, index, truth).dump() << "\n";
+  }
+  frames.close();
+  if (!frames) throw sim::InputError("cannot write '" + (output.path() / "frames.jsonl").string() + "'");
+}
+
+}  // namespace handloop::cli

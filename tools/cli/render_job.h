@@ -1,0 +1,57 @@
+// Rendering a list of frames to disk: shared by `handloop render` and `handloop demo`.
+#ifndef HANDLOOP_TOOLS_CLI_RENDER_JOB_H_
+#define HANDLOOP_TOOLS_CLI_RENDER_JOB_H_
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "sim/camera.h"
+#include "sim/hand_frame_renderer.h"
+#include "sim/hand_rig.h"
+#include "tools/cli/staged_directory.h"
+
+namespace handloop::cli {
+
+// Where the hand comes from: a mesh file and how to read it.
+struct RigOptions {
+  std::string mesh_path;
+  std::string side;       // "", "left" or "right"
+  std::string units;      // "", "m", "cm" or "mm"
+  std::string joint_map;  // YAML mapping file
+};
+void AddRigOptions(CLI::App* app, RigOptions* options, bool mesh_required);
+sim::HandRig LoadRig(const RigOptions& options);
+
+// Camera intrinsics and pose.
+struct CameraOptions {
+  sim::CameraIntrinsics intrinsics;
+  std::string position_mm = "0,0,0";  // camera centre in the world
+  std::string rotation_deg = "0,0,0"; // world from camera, Euler x-y-z as the hand's
+};
+void AddCameraOptions(CLI::App* app, CameraOptions* options);
+Eigen::Isometry3d CameraFromWorld(const CameraOptions& options);
+
+// "X,Y,Z" -> vector; InputError naming the option otherwise.
+Eigen::Vector3d ParseTriple(const std::string& text, const std::string& option);
+
+struct RenderFrame {
+  std::string pose_name;
+  sim::SceneState scene;
+};
+
+struct RenderJob {
+  std::string mesh_path;
+  const sim::HandRig* rig = nullptr;
+  sim::CameraIntrinsics intrinsics;
+  std::vector<RenderFrame> frames;
+  int threads = 1;
+};
+
+// Writes depth/NNNNNN.png (16-bit mm), labels/NNNNNN.png, preview/NNNNNN.png and
+// frames.jsonl (one JSON object per frame) into the staged directory.
+void WriteRenderJob(const RenderJob& job, const StagedDirectory& output);
+
+}  // namespace handloop::cli
+
+#endif  // HANDLOOP_TOOLS_CLI_RENDER_JOB_H_
