@@ -313,10 +313,10 @@ Eigen::AlignedBox3d SignedDistanceHand::Bounds() const {
   bounds.extend(Eigen::Vector3d(-forearm_.half_width, forearm_.start_y, -forearm_.half_thickness));
   bounds.extend(Eigen::Vector3d(forearm_.half_width, forearm_.end_y, forearm_.half_thickness));
   for (const RoundCone& cone : phalanges_) {
-    bounds.extend(cone.start.array() - cone.start_radius);
-    bounds.extend(cone.start.array() + cone.start_radius);
-    bounds.extend(cone.end.array() - cone.end_radius);
-    bounds.extend(cone.end.array() + cone.end_radius);
+    bounds.extend(Eigen::AlignedBox3d(cone.start.array() - cone.start_radius,
+                                      cone.start.array() + cone.start_radius));
+    bounds.extend(Eigen::AlignedBox3d(cone.end.array() - cone.end_radius,
+                                      cone.end.array() + cone.end_radius));
   }
   // A smooth union reaches at most a quarter of its blend radius beyond its parts.
   const double swell = 0.25 * std::max({knuckle_blend_, thenar_blend_, wrist_blend_, joint_blend_});

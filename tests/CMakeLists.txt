@@ -11,3 +11,11 @@ target_compile_definitions(sim_test PRIVATE
   HANDLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HANDLOOP_CLI="$<TARGET_FILE:handloop>")
 gtest_discover_tests(sim_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+add_executable(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_hands.cc)
+target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(cli_test PRIVATE handloop_sim GTest::gtest_main GTest::gmock
+  nlohmann_json::nlohmann_json opencv_imgcodecs)
+target_compile_definitions(cli_test PRIVATE HANDLOOP_CLI="$<TARGET_FILE:handloop>")
+add_dependencies(cli_test handloop)
+gtest_discover_tests(cli_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)

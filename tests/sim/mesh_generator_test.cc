@@ -1,6 +1,7 @@
 #include "sim/mesh_generator.h"
 
 #include <gmock/gmock.h>
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -192,7 +193,9 @@ TEST(MeshGenerator, SkinInfluencesAreValid) {
         EXPECT_LT(skin.joints[slot], kNumJoints);
         EXPECT_FALSE(IsTipJoint(skin.joints[slot])) << "tips have no bone";
       }
-      if (slot > 0) EXPECT_LE(weight, skin.weights[slot - 1]);
+      if (slot > 0) {
+        EXPECT_LE(weight, skin.weights[slot - 1]);
+      }
       total += weight;
     }
     EXPECT_GT(skin.weights[0], 0.f);

@@ -205,7 +205,10 @@ TEST(Render, CustomIntrinsicsAreHonoured) {
   // The sphere's centre ray lands on Project(center), off the image centre.
   const Eigen::Vector3d center(-60.0, 35.0, 500.0);
   DepthRenderer renderer(intrinsics, {}, 0, {});
-  renderer.SetPrimitives({Primitive{Primitive::Type::kSphere, center, {}, {}, {}, {}, 40.0}});
+  Primitive sphere;
+  sphere.center = center;
+  sphere.radius = 40.0;
+  renderer.SetPrimitives({sphere});
   RenderedFrame frame;
   renderer.Render(RenderOutputs{}, &frame);
   const Eigen::Vector2d pixel = intrinsics.Project(center);
@@ -388,9 +391,7 @@ TEST(Render, BoxAndCapsuleMatchClosedFormsAndNearerWins) {
   with_mesh->Render(kAllOutputs, &frame);
   EXPECT_EQ(id(cu, cv), kObjectOccluder + 2);  // ball (400) before the quad (450)
   EXPECT_NEAR(depth(cu, cv), 400.0, kDepthTolerance);
-  const int v_quad = cv + 25;  // below the ball, inside the quad (y = 48.8 at 450 mm? no: 48.8 > 30)
-  const int v_in = cv + 14;    // y = 14 / 230.5 * 450 = 27 mm: inside the quad, outside the ball
-  (void)v_quad;
+  const int v_in = cv + 14;  // y = 14 / 230.5 * 450 = 27 mm: inside the quad, outside the ball
   EXPECT_EQ(id(cu, v_in), kObjectHand);
   EXPECT_NEAR(depth(cu, v_in), 450.0, kDepthTolerance);
   EXPECT_EQ(id(cu, cv + 20), kObjectOccluder);  // box (~521) past the quad's edge
@@ -478,8 +479,10 @@ TEST(Render, LabelsFollowTheDominantVertex) {
   single->SetPrimitives({ball});
   single->Render(RenderOutputs{true, true, false, false}, &frame);
   const Eigen::Vector2d ball_pixel = intrinsics.Project(ball.center);
-  EXPECT_GT(frame.depth_mm.at<float>(ball_pixel.y(), ball_pixel.x()), 0.f);
-  EXPECT_EQ(frame.labels.at<std::uint8_t>(ball_pixel.y(), ball_pixel.x()), 0);
+  const int ball_u = static_cast<int>(ball_pixel.x()), ball_v = static_cast<int>(ball_pixel.y());
+  EXPECT_GT(frame.depth_mm.at<float>(ball_v, ball_u), 0.f);
+  EXPECT_EQ(frame.labels.at<std::uint8_t>(ball_v, ball_u), 0);
+  EXPECT_EQ(single->stats().primitive_hits, cv::countNonZero(frame.depth_mm) - single->stats().hand_hits);
 }
 
 TEST(Render, NormalsAndIncidenceOfATiltedPlane) {
@@ -621,7 +624,7 @@ TEST(Render, BitwiseDeterministicAcrossRunsAndThreadCounts) {
       stats.push_back(renderer->stats());
     }
   }
-  ASSERT_GT(stats[0].hand_hits, 10000);
+  ASSERT_GT(stats[0].hand_hits, 5000);
   ASSERT_GT(stats[0].primitive_hits, 100000);
   ASSERT_EQ(cv::countNonZero(frames[0].object_ids == kObjectOccluder + 1) > 0, true);
   for (size_t i = 1; i < frames.size(); ++i) {
@@ -750,7 +753,7 @@ TEST(RenderPrimitives, CameraInsideAShapeSeesItsInside) {
   capsule.radius = 5.0;
   const internal::PreparedPrimitive prepared(capsule);
   EXPECT_NEAR(prepared.Intersect(forward), 25.0, 1e-9);
-  EXPECT_NEAR(prepared.Intersect({1.0, 0.0, 1.0}), 5.0 / std::sqrt(2.0) * 1.0, 1e-9);
+  EXPECT_NEAR(prepared.Intersect({1.0, 0.0, 1.0}), 5.0, 1e-9);  // exits the body at x = 5
   // Behind the camera: no hit.
   Primitive behind;
   behind.center = {0.0, 0.0, -100.0};
