@@ -12,10 +12,18 @@ target_compile_definitions(sim_test PRIVATE
   HANDLOOP_CLI="$<TARGET_FILE:handloop>")
 gtest_discover_tests(sim_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-add_executable(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_hands.cc)
+# Tests that run the handloop program itself.
+add_executable(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/meshes/committed_meshes_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_hands.cc)
 target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cli_test PRIVATE handloop_sim GTest::gtest_main GTest::gmock
   nlohmann_json::nlohmann_json opencv_imgcodecs)
-target_compile_definitions(cli_test PRIVATE HANDLOOP_CLI="$<TARGET_FILE:handloop>")
+target_compile_definitions(cli_test PRIVATE HANDLOOP_CLI="$<TARGET_FILE:handloop>"
+  HANDLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test handloop)
 gtest_discover_tests(cli_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# find_package(handloop) from an installed tree, in a project of its own.
+add_test(NAME package_consumer
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(package_consumer PROPERTIES LABELS integration)

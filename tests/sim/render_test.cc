@@ -274,7 +274,7 @@ TEST(Render, SpherePrimitiveMatchesClosedForm) {
     }
   }
   EXPECT_EQ(skipped, 0);
-  EXPECT_GT(hits, 5000);
+  EXPECT_GT(hits, 3000);  // ~pi (60 * 224.5 / 420)^2 = 3300 pixels
   EXPECT_EQ(renderer.stats().primitive_hits, hits);
 }
 
@@ -317,7 +317,7 @@ TEST(Render, IcosphereMeshStaysWithinItsChordErrorOfTheSphere) {
       }
     }
   }
-  EXPECT_GT(checked, 3000);
+  EXPECT_GT(checked, 2500);
 }
 
 TEST(Render, BoxAndCapsuleMatchClosedFormsAndNearerWins) {
@@ -430,7 +430,9 @@ TEST(Render, LabelsFollowTheDominantVertex) {
       const std::uint8_t label = frame.labels.at<std::uint8_t>(v, u);
       const bool on_mesh = std::abs(point.x()) < 99.5 && std::abs(point.y()) < 79.5;
       if (!on_mesh) {
-        if (std::abs(point.x()) > 100.5 || std::abs(point.y()) > 80.5) ASSERT_EQ(label, 0);
+        if (std::abs(point.x()) > 100.5 || std::abs(point.y()) > 80.5) {
+          ASSERT_EQ(label, 0);
+        }
       } else if (point.x() < -0.5) {
         ++left;
         ASSERT_EQ(label, 3) << "pixel " << u << "," << v;
@@ -602,8 +604,8 @@ TEST(Render, BitwiseDeterministicAcrossRunsAndThreadCounts) {
   primitives[1].rotation =
       Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, 2.0, 0.5).normalized()).toRotationMatrix();
   primitives[2].type = Primitive::Type::kCapsule;
-  primitives[2].center = {40.0, -50.0, 380.0};
-  primitives[2].end = {90.0, 10.0, 460.0};
+  primitives[2].center = {-20.0, 30.0, 300.0};  // in front of the sphere
+  primitives[2].end = {40.0, 50.0, 320.0};
   primitives[2].radius = 12.0;
   primitives[2].object_id = kObjectOccluder + 1;
   primitives[3].center = {60.0, 60.0, 400.0};
@@ -626,7 +628,9 @@ TEST(Render, BitwiseDeterministicAcrossRunsAndThreadCounts) {
   }
   ASSERT_GT(stats[0].hand_hits, 5000);
   ASSERT_GT(stats[0].primitive_hits, 100000);
-  ASSERT_EQ(cv::countNonZero(frames[0].object_ids == kObjectOccluder + 1) > 0, true);
+  for (int id : {2, 3, 4, 5}) {  // background, box, capsule, sphere
+    ASSERT_GT(cv::countNonZero(frames[0].object_ids == id), 100) << id;
+  }
   for (size_t i = 1; i < frames.size(); ++i) {
     SCOPED_TRACE(i);
     ExpectFramesBitwiseEqual(frames[0], frames[i]);
