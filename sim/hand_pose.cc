@@ -107,11 +107,11 @@ void AddFoldedThumb(PoseDegrees* pose) {
 std::map<std::string, PoseDegrees, std::less<>> MakeNamedPoses() {
   std::map<std::string, PoseDegrees, std::less<>> poses;
   poses["open"] = {};
-  poses["relaxed"] = {{"thumb_cmc_abd", 10}, {"thumb_mcp_flex", 10}, {"thumb_ip_flex", 10},
-                      {"index_mcp_flex", 12}, {"index_pip_flex", 18}, {"index_dip_flex", 8},
+  poses["relaxed"] = {{"thumb_cmc_abd", 10},   {"thumb_mcp_flex", 10},  {"thumb_ip_flex", 10},
+                      {"index_mcp_flex", 12},  {"index_pip_flex", 18},  {"index_dip_flex", 8},
                       {"middle_mcp_flex", 15}, {"middle_pip_flex", 22}, {"middle_dip_flex", 10},
-                      {"ring_mcp_flex", 18}, {"ring_pip_flex", 26}, {"ring_dip_flex", 12},
-                      {"pinky_mcp_flex", 22}, {"pinky_pip_flex", 30}, {"pinky_dip_flex", 14}};
+                      {"ring_mcp_flex", 18},   {"ring_pip_flex", 26},   {"ring_dip_flex", 12},
+                      {"pinky_mcp_flex", 22},  {"pinky_pip_flex", 30},  {"pinky_dip_flex", 14}};
   PoseDegrees fist;
   for (const char* finger : {"index", "middle", "ring", "pinky"}) AddCurledFinger(finger, &fist);
   AddFoldedThumb(&fist);
@@ -124,10 +124,10 @@ std::map<std::string, PoseDegrees, std::less<>> MakeNamedPoses() {
   poses["point"] = point;
 
   // Thumb tip meets index tip; the other fingers stay relaxed.
-  poses["pinch"] = {{"thumb_cmc_flex", 22}, {"thumb_cmc_abd", 40}, {"thumb_mcp_flex", 18},
-                    {"thumb_ip_flex", 20}, {"index_mcp_flex", 38}, {"index_pip_flex", 48},
+  poses["pinch"] = {{"thumb_cmc_flex", 22}, {"thumb_cmc_abd", 40},   {"thumb_mcp_flex", 18},
+                    {"thumb_ip_flex", 20},  {"index_mcp_flex", 38},  {"index_pip_flex", 48},
                     {"index_dip_flex", 25}, {"middle_mcp_flex", 20}, {"middle_pip_flex", 25},
-                    {"ring_mcp_flex", 22}, {"ring_pip_flex", 28}, {"pinky_mcp_flex", 25},
+                    {"ring_mcp_flex", 22},  {"ring_pip_flex", 28},   {"pinky_mcp_flex", 25},
                     {"pinky_pip_flex", 30}};
 
   PoseDegrees v_sign;
@@ -147,18 +147,17 @@ std::map<std::string, PoseDegrees, std::less<>> MakeNamedPoses() {
     if (count == 4) pose["thumb_cmc_flex"] = 50, pose["thumb_mcp_flex"] = 55;
     poses["count_" + std::to_string(count)] = pose;
   }
-  poses["count_5"] = {{"thumb_cmc_flex", -10}, {"index_mcp_abd", 8}, {"ring_mcp_abd", -6},
-                      {"pinky_mcp_abd", -14}};
+  poses["count_5"] = {
+      {"thumb_cmc_flex", -10}, {"index_mcp_abd", 8}, {"ring_mcp_abd", -6}, {"pinky_mcp_abd", -14}};
 
   // Dexter1's tigergrasp: a claw, knuckles and middle joints bent, as around a ball.
-  poses["tiger_grasp"] = {{"thumb_cmc_flex", 10}, {"thumb_cmc_abd", 45}, {"thumb_mcp_flex", 20},
-                          {"thumb_ip_flex", 30}, {"index_mcp_flex", 40}, {"index_pip_flex", 70},
-                          {"index_dip_flex", 45}, {"middle_mcp_flex", 40},
-                          {"middle_pip_flex", 70}, {"middle_dip_flex", 45},
-                          {"ring_mcp_flex", 40}, {"ring_pip_flex", 70}, {"ring_dip_flex", 45},
-                          {"pinky_mcp_flex", 40}, {"pinky_pip_flex", 70},
-                          {"pinky_dip_flex", 45}, {"index_mcp_abd", 8},
-                          {"ring_mcp_abd", -6}, {"pinky_mcp_abd", -12}};
+  poses["tiger_grasp"] = {{"thumb_cmc_flex", 10},  {"thumb_cmc_abd", 45},   {"thumb_mcp_flex", 20},
+                          {"thumb_ip_flex", 30},   {"index_mcp_flex", 40},  {"index_pip_flex", 70},
+                          {"index_dip_flex", 45},  {"middle_mcp_flex", 40}, {"middle_pip_flex", 70},
+                          {"middle_dip_flex", 45}, {"ring_mcp_flex", 40},   {"ring_pip_flex", 70},
+                          {"ring_dip_flex", 45},   {"pinky_mcp_flex", 40},  {"pinky_pip_flex", 70},
+                          {"pinky_dip_flex", 45},  {"index_mcp_abd", 8},    {"ring_mcp_abd", -6},
+                          {"pinky_mcp_abd", -12}};
   return poses;
 }
 
@@ -251,7 +250,8 @@ void SetDofFromText(std::string_view name, std::string_view degrees_or_mm, HandP
   const std::optional<int> dof = FindDof(name);
   if (!dof) {
     std::string valid;
-    for (const auto& info : DofTable()) valid += (valid.empty() ? "" : ", ") + std::string(info.name);
+    for (const auto& info : DofTable())
+      valid += (valid.empty() ? "" : ", ") + std::string(info.name);
     throw InputError("unknown DOF '" + std::string(name) + "' (valid: " + valid + ")");
   }
   const DofInfo& info = DofTable()[*dof];
@@ -259,8 +259,8 @@ void SetDofFromText(std::string_view name, std::string_view degrees_or_mm, HandP
   const double internal = info.kind == DofKind::kTranslation ? value : value * kDeg;
   if (internal < info.lower - 1e-12 || internal > info.upper + 1e-12) {
     throw InputError("DOF '" + std::string(name) + "': " + std::string(degrees_or_mm) +
-                     " degrees is outside its limits [" + std::to_string(info.lower / kDeg) +
-                     ", " + std::to_string(info.upper / kDeg) + "]");
+                     " degrees is outside its limits [" + std::to_string(info.lower / kDeg) + ", " +
+                     std::to_string(info.upper / kDeg) + "]");
   }
   pose->dofs[*dof] = internal;
 }
@@ -270,8 +270,8 @@ void CheckWithinLimits(const HandPose& pose, std::string_view context) {
     const DofInfo& info = DofTable()[dof];
     const double value = pose.dofs[dof];
     if (!std::isfinite(value) || value < info.lower - 1e-9 || value > info.upper + 1e-9) {
-      throw InputError(std::string(context) + ": DOF '" + std::string(info.name) + "' = " +
-                       std::to_string(value / kDeg) + " degrees is outside its limits [" +
+      throw InputError(std::string(context) + ": DOF '" + std::string(info.name) +
+                       "' = " + std::to_string(value / kDeg) + " degrees is outside its limits [" +
                        std::to_string(info.lower / kDeg) + ", " +
                        std::to_string(info.upper / kDeg) + "]");
     }

@@ -6,15 +6,15 @@ namespace handloop::sim {
 namespace {
 
 constexpr std::array<std::string_view, kNumJoints> kJointNames = {
-    "forearm",    "wrist",      "thumb_cmc",  "thumb_mcp",  "thumb_ip",   "thumb_tip",
-    "index_mcp",  "index_pip",  "index_dip",  "index_tip",  "middle_mcp", "middle_pip",
-    "middle_dip", "middle_tip", "ring_mcp",   "ring_pip",   "ring_dip",   "ring_tip",
-    "pinky_mcp",  "pinky_pip",  "pinky_dip",  "pinky_tip"};
+    "forearm",    "wrist",      "thumb_cmc", "thumb_mcp", "thumb_ip",   "thumb_tip",
+    "index_mcp",  "index_pip",  "index_dip", "index_tip", "middle_mcp", "middle_pip",
+    "middle_dip", "middle_tip", "ring_mcp",  "ring_pip",  "ring_dip",   "ring_tip",
+    "pinky_mcp",  "pinky_pip",  "pinky_dip", "pinky_tip"};
 
 constexpr std::array<std::string_view, kNumPartLabels + 1> kPartNames = {
-    "not_hand",        "palm",          "wrist_forearm",  "thumb_proximal", "thumb_distal",
-    "index_proximal",  "index_distal",  "middle_proximal", "middle_distal", "ring_proximal",
-    "ring_distal",     "pinky_proximal", "pinky_distal"};
+    "not_hand",       "palm",           "wrist_forearm",   "thumb_proximal", "thumb_distal",
+    "index_proximal", "index_distal",   "middle_proximal", "middle_distal",  "ring_proximal",
+    "ring_distal",    "pinky_proximal", "pinky_distal"};
 
 // Proximal parts are light, distal parts saturated, so a preview shows the split.
 constexpr std::array<std::array<std::uint8_t, 3>, kNumPartLabels + 1> kPartColorsBgr = {{

@@ -22,9 +22,9 @@ struct SideMarker {
   Side side;
 };
 constexpr SideMarker kSideMarkers[] = {
-    {"left_", true, Side::kLeft},   {"right_", true, Side::kRight}, {"_left", false, Side::kLeft},
-    {"_right", false, Side::kRight}, {"l_", true, Side::kLeft},     {"r_", true, Side::kRight},
-    {"_l", false, Side::kLeft},     {"_r", false, Side::kRight},
+    {"left_", true, Side::kLeft},    {"right_", true, Side::kRight}, {"_left", false, Side::kLeft},
+    {"_right", false, Side::kRight}, {"l_", true, Side::kLeft},      {"r_", true, Side::kRight},
+    {"_l", false, Side::kLeft},      {"_r", false, Side::kRight},
 };
 
 std::string_view StripSide(std::string_view name) {
@@ -79,7 +79,8 @@ std::string NormalizeBoneName(std::string_view name) {
   normalized.reserve(name.size());
   for (char c : name) {
     const unsigned char u = static_cast<unsigned char>(c);
-    normalized.push_back((c == '-' || c == '.' || c == ' ') ? '_' : static_cast<char>(std::tolower(u)));
+    normalized.push_back((c == '-' || c == '.' || c == ' ') ? '_'
+                                                            : static_cast<char>(std::tolower(u)));
   }
   return normalized;
 }

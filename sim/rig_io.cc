@@ -1,14 +1,14 @@
 #include "sim/rig_io.h"
 
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -102,7 +102,8 @@ GatheredSkin GatherSkin(const aiScene& scene, const JointMapFile& map, const std
   for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
     const aiMesh& mesh = *scene.mMeshes[m];
     if (mesh.mNumBones == 0) {
-      report->warnings.push_back(where + ": mesh '" + mesh.mName.C_Str() + "' has no skin; skipped");
+      report->warnings.push_back(where + ": mesh '" + mesh.mName.C_Str() +
+                                 "' has no skin; skipped");
       continue;
     }
     const int base = static_cast<int>(gathered.mesh.vertices.size());
@@ -145,7 +146,8 @@ GatheredSkin GatherSkin(const aiScene& scene, const JointMapFile& map, const std
         if (weight.mVertexId >= mesh.mNumVertices || !(weight.mWeight >= 0.f)) {
           throw InputError(where + ": bone '" + name + "' has an invalid vertex weight");
         }
-        if (weight.mWeight > 0.f) gathered.weights[base + weight.mVertexId][target] += weight.mWeight;
+        if (weight.mWeight > 0.f)
+          gathered.weights[base + weight.mVertexId][target] += weight.mWeight;
       }
     }
   }
@@ -215,14 +217,14 @@ void CompleteJoints(GatheredSkin* gathered, const std::string& where, RigLoadRep
                                "' taken from the farthest vertex of its distal bone");
   }
   if (!gathered->has_joint[kForearm]) {
-    mesh.joints[kForearm] = mesh.joints[kWrist] + 0.5 * (mesh.joints[kWrist] - mesh.joints[kMiddleMcp]);
+    mesh.joints[kForearm] =
+        mesh.joints[kWrist] + 0.5 * (mesh.joints[kWrist] - mesh.joints[kMiddleMcp]);
   }
 }
 
 }  // namespace
 
-HandRig LoadHandRig(const std::string& path, const RigLoadOptions& options,
-                    RigLoadReport* report) {
+HandRig LoadHandRig(const std::string& path, const RigLoadOptions& options, RigLoadReport* report) {
   RigLoadReport local_report;
   if (report == nullptr) report = &local_report;
   const std::string where = "mesh '" + path + "'";
@@ -231,8 +233,8 @@ HandRig LoadHandRig(const std::string& path, const RigLoadOptions& options,
       options.joint_map_file.empty() ? JointMapFile{} : ReadJointMapFile(options.joint_map_file);
 
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(
-      path, aiProcess_Triangulate | aiProcess_ValidateDataStructure);
+  const aiScene* scene =
+      importer.ReadFile(path, aiProcess_Triangulate | aiProcess_ValidateDataStructure);
   if (scene == nullptr || (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0) {
     throw InputError(where + ": cannot read: " + importer.GetErrorString());
   }
@@ -312,7 +314,8 @@ aiNode* MakeJointNode(const HandMesh& mesh, const RigSaveOptions& options, int j
   const int parent = JointParent(joint);
   const Eigen::Vector3d origin =
       options.flat_hierarchy || parent < 0 ? Eigen::Vector3d::Zero() : mesh.joints[parent];
-  node->mTransformation = TranslationMatrix((mesh.joints[joint] - origin) / options.millimetres_per_unit);
+  node->mTransformation =
+      TranslationMatrix((mesh.joints[joint] - origin) / options.millimetres_per_unit);
   if (!options.flat_hierarchy) {
     std::vector<aiNode*> children;
     for (int child = 0; child < kNumJoints; ++child) {
@@ -396,9 +399,9 @@ void SaveHandMesh(const HandMesh& mesh, Side side, const std::string& path,
   }
   SetChildren(scene.mRootNode, children);
   scene.mNumMeshes = 1;
-  scene.mMeshes = new aiMesh*[1]{MakeSkinnedMesh(mesh, options)};
+  scene.mMeshes = new aiMesh* [1] { MakeSkinnedMesh(mesh, options) };
   scene.mNumMaterials = 1;
-  scene.mMaterials = new aiMaterial*[1]{new aiMaterial()};
+  scene.mMaterials = new aiMaterial* [1] { new aiMaterial() };
 
   // Written beside the target and renamed, so a reader never sees half a file.
   const std::string temporary = path + ".partial";

@@ -50,10 +50,10 @@ HandRig LoadHandRig(const std::string& path, const RigLoadOptions& options = {},
                     RigLoadReport* report = nullptr);
 
 struct RigSaveOptions {
-  std::string format = "glb2";          // assimp exporter id: glb2, gltf2, collada, fbx, ...
-  double millimetres_per_unit = 1000.0; // glTF is in metres
-  bool flat_hierarchy = false;          // every joint a child of one node, as some assets do
-  bool tip_bones = true;                // write the tip joints (as bones without weights)
+  std::string format = "glb2";           // assimp exporter id: glb2, gltf2, collada, fbx, ...
+  double millimetres_per_unit = 1000.0;  // glTF is in metres
+  bool flat_hierarchy = false;           // every joint a child of one node, as some assets do
+  bool tip_bones = true;                 // write the tip joints (as bones without weights)
   // Bone name of each joint; empty entries take our names (hand_skeleton.h).
   std::array<std::string, kNumJoints> bone_names;
 };

@@ -13,9 +13,9 @@ PosedSkeleton PoseSkeleton(const HandRig& rig, const HandPose& pose,
   for (int joint = 0; joint < kNumJoints; ++joint) {
     const int parent = JointParent(joint);
     const Eigen::Vector3d& rest = rig.mesh.joints[joint];
-    Eigen::Isometry3d frame = parent < 0 ? root * Eigen::Translation3d(rest)
-                                         : joint_frames[parent] *
-                                               Eigen::Translation3d(rest - rig.mesh.joints[parent]);
+    Eigen::Isometry3d frame =
+        parent < 0 ? root * Eigen::Translation3d(rest)
+                   : joint_frames[parent] * Eigen::Translation3d(rest - rig.mesh.joints[parent]);
     const int abduction = AbductionDof(joint);
     if (abduction >= 0) {
       frame.rotate(Eigen::AngleAxisd(pose.dofs[abduction], rig.abduction_axis[joint]));

@@ -20,8 +20,9 @@ struct PosedSkeleton {
 
 // Poses the skeleton. frame_from_pose changes the frame of the result, e.g. the camera
 // from the world when the pose is given in the world; the identity otherwise.
-PosedSkeleton PoseSkeleton(const HandRig& rig, const HandPose& pose,
-                           const Eigen::Isometry3d& frame_from_pose = Eigen::Isometry3d::Identity());
+PosedSkeleton PoseSkeleton(
+    const HandRig& rig, const HandPose& pose,
+    const Eigen::Isometry3d& frame_from_pose = Eigen::Isometry3d::Identity());
 
 // Linear blend skinning of every vertex of rig.mesh into out_xyz (x y z per vertex,
 // tightly packed floats, 3 * vertex count).

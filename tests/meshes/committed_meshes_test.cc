@@ -30,7 +30,8 @@ std::vector<Recipe> ReadRecipes() {
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
     const size_t space = line.find(' ');
-    recipes.push_back({line.substr(0, space), space == std::string::npos ? "" : line.substr(space + 1)});
+    recipes.push_back(
+        {line.substr(0, space), space == std::string::npos ? "" : line.substr(space + 1)});
   }
   return recipes;
 }
@@ -46,7 +47,8 @@ TEST(CommittedMeshes, EachIsWhatTheGeneratorProduces) {
     const std::string command = std::string(HANDLOOP_CLI) + " mesh --out " + regenerated + " " +
                                 recipe.arguments + " > /dev/null";
     ASSERT_EQ(std::system(command.c_str()), 0) << command;
-    const std::string committed = ReadBytes(std::string(HANDLOOP_SOURCE_DIR) + "/meshes/" + recipe.file);
+    const std::string committed =
+        ReadBytes(std::string(HANDLOOP_SOURCE_DIR) + "/meshes/" + recipe.file);
     ASSERT_FALSE(committed.empty()) << recipe.file << " is missing from meshes/";
     EXPECT_TRUE(committed == ReadBytes(regenerated))
         << recipe.file << " differs from what `handloop mesh " << recipe.arguments

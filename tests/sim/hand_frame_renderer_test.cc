@@ -54,7 +54,8 @@ TEST(HandFrameRenderer, KeypointsProjectOntoTheRenderedHand) {
   for (int finger = 0; finger < kNumFingers; ++finger) {
     const int keypoint = 4 * (finger + 1);  // fingertips sit on the surface
     const Eigen::Vector2d pixel = truth.keypoints_pixels[keypoint];
-    const cv::Point nearest(static_cast<int>(std::lround(pixel.x())), static_cast<int>(std::lround(pixel.y())));
+    const cv::Point nearest(static_cast<int>(std::lround(pixel.x())),
+                            static_cast<int>(std::lround(pixel.y())));
     // The tip joint is the end of the fingertip: the nearest hand pixel lies within 2 px.
     bool found = false;
     for (int dv = -2; dv <= 2 && !found; ++dv) {

@@ -132,13 +132,15 @@ TEST(RigIo, JointMapFileNamesUnknownBones) {
   const std::string dir = testing::FreshTempDir("rig_map");
   const HandMesh mesh = testing::MakeBoxHand();
   RigSaveOptions options;
-  for (int joint = 0; joint < kNumJoints; ++joint) options.bone_names[joint] = "Bone" + std::to_string(joint);
+  for (int joint = 0; joint < kNumJoints; ++joint)
+    options.bone_names[joint] = "Bone" + std::to_string(joint);
   SaveHandMesh(mesh, Side::kRight, dir + "/custom.glb", options);
   EXPECT_THAT(LoadError(dir + "/custom.glb"), HasSubstr("bone 'Bone0' maps to no hand joint"));
   {
     std::ofstream map(dir + "/map.yaml");
     map << "side: right\njoints:\n";
-    for (int joint = 0; joint < kNumJoints; ++joint) map << "  Bone" << joint << ": " << JointName(joint) << "\n";
+    for (int joint = 0; joint < kNumJoints; ++joint)
+      map << "  Bone" << joint << ": " << JointName(joint) << "\n";
   }
   RigLoadOptions with_map;
   with_map.joint_map_file = dir + "/map.yaml";
@@ -171,7 +173,9 @@ TEST(RigIo, BadFilesAreRefusedWithTheirName) {
   RigSaveOptions duplicated;
   duplicated.bone_names[kIndexPip] = "index-finger-phalanx-proximal";
   SaveHandMesh(mesh, Side::kRight, dir + "/duplicated.glb", duplicated);
-  EXPECT_THAT(LoadError(dir + "/duplicated.glb"), HasSubstr("'index_mcp' and 'index-finger-phalanx-proximal' both map to joint 'index_mcp'"));
+  EXPECT_THAT(
+      LoadError(dir + "/duplicated.glb"),
+      HasSubstr("'index_mcp' and 'index-finger-phalanx-proximal' both map to joint 'index_mcp'"));
 
   for (auto& influences : unskinned.skin) influences.weights = {0, 0, 0, 0};
   SaveHandMesh(unskinned, Side::kRight, dir + "/unweighted.glb");

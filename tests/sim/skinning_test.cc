@@ -107,7 +107,8 @@ TEST(Skinning, SignConventionsHoldForBothSides) {
     HandPose spread;
     spread.dofs[AbductionDof(kIndexMcp)] = 0.3;
     // Abduction turns toward the thumb: +x for a right hand, -x for a left one.
-    EXPECT_GT(mirror * (PoseSkeleton(rig, spread).joint_positions[kIndexTip].x() - rest_tip.x()), 5);
+    EXPECT_GT(mirror * (PoseSkeleton(rig, spread).joint_positions[kIndexTip].x() - rest_tip.x()),
+              5);
     HandPose thumb;
     thumb.dofs[FlexionDof(kThumbCmc)] = 0.5;
     EXPECT_LT(mirror * (PoseSkeleton(rig, thumb).joint_positions[kThumbTip].x() -

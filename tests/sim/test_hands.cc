@@ -55,7 +55,8 @@ HandMesh MakeBoxHand() {
   for (int finger = kIndex; finger <= kPinky; ++finger) {
     const int mcp = FingerFirstJoint(finger);
     j[mcp] = {mcp_x[finger - 1], mcp_y[finger - 1], 0};
-    for (int k = 1; k <= 3; ++k) j[mcp + k] = j[mcp + k - 1] - Eigen::Vector3d(0, lengths[finger - 1][k - 1], 0);
+    for (int k = 1; k <= 3; ++k)
+      j[mcp + k] = j[mcp + k - 1] - Eigen::Vector3d(0, lengths[finger - 1][k - 1], 0);
   }
   AddBox(j[kForearm], j[kWrist], 28, 20, kForearm, &mesh);
   AddBox(j[kWrist], j[kMiddleMcp], 40, 14, kWrist, &mesh);
@@ -67,7 +68,8 @@ HandMesh MakeBoxHand() {
 }
 
 std::string FreshTempDir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(::testing::TempDir()) / ("handloop_" + name);
+  const std::filesystem::path dir =
+      std::filesystem::path(::testing::TempDir()) / ("handloop_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir.string();

@@ -59,10 +59,11 @@ void RenderClean(benchmark::State& state, int width, int height, int threads) {
     benchmark::DoNotOptimize(frame.depth_mm.data);
     next = (next + 1) % scenes.size();
   }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()),
-                                             benchmark::Counter::kIsRate);
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["triangles"] = static_cast<double>(DefaultRig().mesh.triangles.size());
-  state.counters["rays_per_frame"] = static_cast<double>(renderer.depth_renderer().stats().rays_cast);
+  state.counters["rays_per_frame"] =
+      static_cast<double>(renderer.depth_renderer().stats().rays_cast);
 }
 
 // Skinning alone, to split the figure above.

@@ -22,7 +22,8 @@ Command AddMeshCommand(CLI::App& parent) {
   app->add_option("--side", options->side, "right or left")
       ->capture_default_str()
       ->check(CLI::IsMember({"left", "right"}));
-  app->add_option("--shape", options->shape, "Shape key KEY=VALUE (repeatable):\n" + sim::ShapeKeysHelp());
+  app->add_option("--shape", options->shape,
+                  "Shape key KEY=VALUE (repeatable):\n" + sim::ShapeKeysHelp());
   return {app, [options] {
             sim::HandShape shape;
             for (const std::string& assignment : options->shape) {

@@ -7,7 +7,6 @@
 #include "tools/cli/commands.h"
 #include "tools/cli/render_job.h"
 
-
 namespace handloop::cli {
 namespace {
 
@@ -15,7 +14,8 @@ constexpr double kDegree = M_PI / 180.0;
 
 // The default right hand: from the source tree when run from a build, else installed.
 std::string DefaultMeshPath() {
-  const std::filesystem::path source = std::filesystem::path(HANDLOOP_SOURCE_MESH_DIR) / "hand_right.glb";
+  const std::filesystem::path source =
+      std::filesystem::path(HANDLOOP_SOURCE_MESH_DIR) / "hand_right.glb";
   if (std::filesystem::exists(source)) return source.string();
   return (std::filesystem::path(HANDLOOP_INSTALLED_MESH_DIR) / "hand_right.glb").string();
 }
@@ -39,8 +39,11 @@ void AddSceneOptions(CLI::App* app, SceneOptions* options) {
   app->add_option("--wall-mm", options->wall_mm,
                   "Add a background plane facing the camera at this world z (0 = none)")
       ->check(CLI::NonNegativeNumber);
-  app->add_option("--sphere", options->spheres, "Add an occluding sphere X,Y,Z,R in mm (repeatable)");
-  app->add_option("--threads", options->threads, "Render threads")->capture_default_str()->check(CLI::Range(1, 64));
+  app->add_option("--sphere", options->spheres,
+                  "Add an occluding sphere X,Y,Z,R in mm (repeatable)");
+  app->add_option("--threads", options->threads, "Render threads")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   app->add_flag("--overwrite", options->overwrite, "Replace an existing output directory");
   app->add_option("--out", options->out, "Output directory")->required();
 }
@@ -65,7 +68,8 @@ std::vector<sim::Primitive> ScenePrimitives(const SceneOptions& options) {
     } catch (const std::exception&) {
       sphere.radius = 0.0;
     }
-    if (!(sphere.radius > 0.0)) throw sim::InputError("--sphere '" + text + "': expected X,Y,Z,R with R > 0");
+    if (!(sphere.radius > 0.0))
+      throw sim::InputError("--sphere '" + text + "': expected X,Y,Z,R with R > 0");
     primitives.push_back(sphere);
   }
   return primitives;
@@ -103,12 +107,14 @@ Command AddRenderCommand(CLI::App& parent) {
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
-      "render", "Render a posed hand: 16-bit depth, part labels, a shaded preview and frames.jsonl");
+      "render",
+      "Render a posed hand: 16-bit depth, part labels, a shaded preview and frames.jsonl");
   AddRigOptions(app, &options->rig, true);
   app->add_option("--pose", options->pose, "Named pose")->capture_default_str();
-  app->add_option("--dof", options->dofs,
-                  "Set one DOF, NAME=VALUE in degrees (mm for global_t*), after --pose (repeatable); "
-                  "values outside the anatomical limits are refused");
+  app->add_option(
+      "--dof", options->dofs,
+      "Set one DOF, NAME=VALUE in degrees (mm for global_t*), after --pose (repeatable); "
+      "values outside the anatomical limits are refused");
   app->add_option("--frames", options->frames, "Number of frames (the same static scene)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));

@@ -62,8 +62,12 @@ nlohmann::json FrameJson(const RenderJob& job, int index, const sim::FrameGround
           {"pose_world", PoseJson(frame.pose_name, frame.scene.hand_pose)},
           {"camera_from_world", MatrixJson(frame.scene.camera_from_world)},
           {"intrinsics",
-           {{"width", in.width}, {"height", in.height}, {"fx", in.fx}, {"fy", in.fy},
-            {"cx", in.cx}, {"cy", in.cy}}},
+           {{"width", in.width},
+            {"height", in.height},
+            {"fx", in.fx},
+            {"fy", in.fy},
+            {"cx", in.cx},
+            {"cy", in.cy}}},
           {"keypoints_camera_mm", keypoints_camera},
           {"keypoints_pixels", keypoints_pixels}};
 }
@@ -71,8 +75,8 @@ nlohmann::json FrameJson(const RenderJob& job, int index, const sim::FrameGround
 }  // namespace
 
 void AddRigOptions(CLI::App* app, RigOptions* options, bool mesh_required) {
-  auto* mesh = app->add_option("--mesh", options->mesh_path,
-                               "Skinned hand mesh (glTF, FBX, Collada, ...)");
+  auto* mesh =
+      app->add_option("--mesh", options->mesh_path, "Skinned hand mesh (glTF, FBX, Collada, ...)");
   if (mesh_required) mesh->required();
   app->add_option("--side", options->side, "left or right (default: from the file's names)")
       ->check(CLI::IsMember({"left", "right"}));
@@ -83,7 +87,8 @@ void AddRigOptions(CLI::App* app, RigOptions* options, bool mesh_required) {
 
 sim::HandRig LoadRig(const RigOptions& options) {
   sim::RigLoadOptions load;
-  if (!options.side.empty()) load.side = options.side == "left" ? sim::Side::kLeft : sim::Side::kRight;
+  if (!options.side.empty())
+    load.side = options.side == "left" ? sim::Side::kLeft : sim::Side::kRight;
   if (options.units == "m") load.millimetres_per_unit = 1000.0;
   if (options.units == "cm") load.millimetres_per_unit = 10.0;
   if (options.units == "mm") load.millimetres_per_unit = 1.0;
@@ -93,10 +98,18 @@ sim::HandRig LoadRig(const RigOptions& options) {
 
 void AddCameraOptions(CLI::App* app, CameraOptions* options) {
   sim::CameraIntrinsics& in = options->intrinsics;
-  app->add_option("--width", in.width, "Image width in pixels")->capture_default_str()->check(CLI::Range(8, 8192));
-  app->add_option("--height", in.height, "Image height in pixels")->capture_default_str()->check(CLI::Range(8, 8192));
-  app->add_option("--fx", in.fx, "Focal length x, pixels")->capture_default_str()->check(CLI::PositiveNumber);
-  app->add_option("--fy", in.fy, "Focal length y, pixels")->capture_default_str()->check(CLI::PositiveNumber);
+  app->add_option("--width", in.width, "Image width in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(8, 8192));
+  app->add_option("--height", in.height, "Image height in pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(8, 8192));
+  app->add_option("--fx", in.fx, "Focal length x, pixels")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  app->add_option("--fy", in.fy, "Focal length y, pixels")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   app->add_option("--cx", in.cx, "Principal point x, pixels")->capture_default_str();
   app->add_option("--cy", in.cy, "Principal point y, pixels")->capture_default_str();
   app->add_option("--camera-position-mm", options->position_mm, "Camera centre in the world, X,Y,Z")
@@ -119,7 +132,8 @@ Eigen::Vector3d ParseTriple(const std::string& text, const std::string& option) 
 
 Eigen::Isometry3d CameraFromWorld(const CameraOptions& options) {
   const Eigen::Vector3d position = ParseTriple(options.position_mm, "--camera-position-mm");
-  const Eigen::Vector3d rotation = ParseTriple(options.rotation_deg, "--camera-rotation-deg") * kDegree;
+  const Eigen::Vector3d rotation =
+      ParseTriple(options.rotation_deg, "--camera-rotation-deg") * kDegree;
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
   world_from_camera.linear() = sim::EulerXyzToMatrix(rotation.x(), rotation.y(), rotation.z());
   world_from_camera.translation() = position;
@@ -144,7 +158,8 @@ void WriteRenderJob(const RenderJob& job, const StagedDirectory& output) {
     frames << FrameJson(job, index, truth).dump() << "\n";
   }
   frames.close();
-  if (!frames) throw sim::InputError("cannot write '" + (output.path() / "frames.jsonl").string() + "'");
+  if (!frames)
+    throw sim::InputError("cannot write '" + (output.path() / "frames.jsonl").string() + "'");
 }
 
 }  // namespace handloop::cli

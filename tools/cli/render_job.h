@@ -26,8 +26,8 @@ sim::HandRig LoadRig(const RigOptions& options);
 // Camera intrinsics and pose.
 struct CameraOptions {
   sim::CameraIntrinsics intrinsics;
-  std::string position_mm = "0,0,0";  // camera centre in the world
-  std::string rotation_deg = "0,0,0"; // world from camera, Euler x-y-z as the hand's
+  std::string position_mm = "0,0,0";   // camera centre in the world
+  std::string rotation_deg = "0,0,0";  // world from camera, Euler x-y-z as the hand's
 };
 void AddCameraOptions(CLI::App* app, CameraOptions* options);
 Eigen::Isometry3d CameraFromWorld(const CameraOptions& options);

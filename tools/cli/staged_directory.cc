@@ -46,8 +46,8 @@ void StagedDirectory::Commit() {
   if (fs::exists(target_)) fs::remove_all(target_, error);
   fs::rename(staging_, target_, error);
   if (error) {
-    throw sim::InputError("output '" + target_.string() + "': cannot move the finished output in place: " +
-                          error.message());
+    throw sim::InputError("output '" + target_.string() +
+                          "': cannot move the finished output in place: " + error.message());
   }
   committed_ = true;
 }

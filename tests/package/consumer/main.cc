@@ -10,7 +10,8 @@ int main() {
   using namespace handloop::sim;
   const HandRig rig = BuildRig(GenerateHandMesh(HandShape(), Side::kRight), Side::kRight);
   const PosedSkeleton fist = PoseSkeleton(rig, *FindNamedPose("fist"));
-  const double tip_to_wrist = (fist.joint_positions[kMiddleTip] - fist.joint_positions[kWrist]).norm();
+  const double tip_to_wrist =
+      (fist.joint_positions[kMiddleTip] - fist.joint_positions[kWrist]).norm();
   std::printf("middle tip to wrist in a fist: %.1f mm\n", tip_to_wrist);
   return tip_to_wrist < HandLength(rig.mesh) ? 0 : 1;
 }

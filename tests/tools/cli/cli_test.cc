@@ -1,6 +1,7 @@
 // End-to-end tests of the handloop program: outputs, exit codes and bad input.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -8,7 +9,6 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
-#include <sys/wait.h>
 
 #include "sim/rig_io.h"
 #include "tests/sim/test_hands.h"
@@ -43,7 +43,8 @@ RunResult Run(const std::string& arguments) {
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = sim::testing::FreshTempDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ =
+        sim::testing::FreshTempDir(::testing::UnitTest::GetInstance()->current_test_info()->name());
     mesh_ = dir_ + "/box_hand.glb";
     sim::SaveHandMesh(sim::testing::MakeBoxHand(), sim::Side::kRight, mesh_);
   }
@@ -66,7 +67,8 @@ class CliTest : public ::testing::Test {
 TEST_F(CliTest, HelpListsTheSubcommands) {
   const RunResult result = Run("--help");
   EXPECT_EQ(result.exit_code, 0);
-  for (const char* command : {"mesh", "render", "demo"}) EXPECT_THAT(result.output, HasSubstr(command));
+  for (const char* command : {"mesh", "render", "demo"})
+    EXPECT_THAT(result.output, HasSubstr(command));
   EXPECT_EQ(Run("render --help").exit_code, 0);
   EXPECT_EQ(Run("").exit_code, 2);
   EXPECT_EQ(Run("fly").exit_code, 2);
@@ -75,9 +77,11 @@ TEST_F(CliTest, HelpListsTheSubcommands) {
 TEST_F(CliTest, RenderWritesDepthLabelsPreviewAndFrames) {
   const std::string out = dir_ + "/render";
   const RunResult result =
-      Run("render --mesh " + mesh_ + " --pose fist --dof index_mcp_flex=10 --frames 2 --wall-mm 600 --out " + out);
+      Run("render --mesh " + mesh_ +
+          " --pose fist --dof index_mcp_flex=10 --frames 2 --wall-mm 600 --out " + out);
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  for (const char* file : {"depth/000000.png", "depth/000001.png", "labels/000001.png", "preview/000000.png"}) {
+  for (const char* file :
+       {"depth/000000.png", "depth/000001.png", "labels/000001.png", "preview/000000.png"}) {
     EXPECT_TRUE(fs::exists(out + "/" + file)) << file;
   }
   const cv::Mat depth = cv::imread(out + "/depth/000000.png", cv::IMREAD_UNCHANGED);
@@ -95,7 +99,8 @@ TEST_F(CliTest, RenderWritesDepthLabelsPreviewAndFrames) {
     const auto frame = nlohmann::json::parse(line);
     EXPECT_EQ(frame["keypoints_camera_mm"].size(), 21u);
     EXPECT_EQ(frame["pose_world"]["name"], "fist");
-    EXPECT_NEAR(frame["pose_world"]["dofs"]["index_mcp_flex"].get<double>(), 10 * M_PI / 180, 1e-12);
+    EXPECT_NEAR(frame["pose_world"]["dofs"]["index_mcp_flex"].get<double>(), 10 * M_PI / 180,
+                1e-12);
     EXPECT_NEAR(frame["keypoints_camera_mm"][0][2].get<double>(), 400.0, 1e-9);
     ++count;
   }
@@ -112,7 +117,8 @@ TEST_F(CliTest, BadInputGivesOneMessageExitTwoAndNoOutput) {
   ExpectBadInput("--mesh " + mesh_ + " --pose thumbs_up", "unknown pose 'thumbs_up'");
   ExpectBadInput("--mesh " + mesh_ + " --dof index_knuckle=3", "unknown DOF 'index_knuckle'");
   ExpectBadInput("--mesh " + mesh_ + " --dof index_pip_flex=170", "outside its limits");
-  ExpectBadInput("--mesh " + mesh_ + " --position-mm 1,2", "--position-mm: '1,2' is not three numbers");
+  ExpectBadInput("--mesh " + mesh_ + " --position-mm 1,2",
+                 "--position-mm: '1,2' is not three numbers");
   ExpectBadInput("--mesh " + mesh_ + " --sphere 0,0,300", "--sphere '0,0,300'");
   ExpectBadInput("--mesh " + mesh_ + " --frames 0", "--frames");
   ExpectBadInput("--mesh " + mesh_ + " --threads many", "--threads");
