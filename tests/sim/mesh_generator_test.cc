@@ -1,17 +1,21 @@
 #include "sim/mesh_generator.h"
 
 #include <gmock/gmock.h>
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <map>
+#include <numeric>
 #include <set>
+#include <string>
 #include <tuple>
 #include <utility>
+#include <vector>
 
 #include "sim/input_error.h"
 
@@ -20,47 +24,75 @@ namespace {
 
 using ::testing::HasSubstr;
 
-// Generating takes a noticeable fraction of a second, so tests share these meshes.
-const HandMesh& DefaultRightHand() {
-  static const HandMesh mesh = GenerateHandMesh(HandShape{}, Side::kRight);
-  return mesh;
-}
-
-HandShape SmallShape() {
+struct GeneratedHand {
+  std::string name;
   HandShape shape;
-  shape.length_mm = 150.0;
-  shape.palm_width_mm = 70.0;
+  HandMesh mesh;
+};
+
+HandShape ShapeOfSize(double length_mm, double palm_width_mm) {
+  HandShape shape;
+  shape.length_mm = length_mm;
+  shape.palm_width_mm = palm_width_mm;
   return shape;
 }
 
-HandShape LargeShape() {
-  HandShape shape;
-  shape.length_mm = 215.0;
-  shape.palm_width_mm = 100.0;
-  return shape;
+// Generating takes a tenth of a second, so the tests share these right hands.
+const std::vector<GeneratedHand>& Hands() {
+  static const std::vector<GeneratedHand> hands = [] {
+    std::vector<GeneratedHand> generated;
+    for (const auto& [name, shape] :
+         {std::pair{"default", HandShape{}}, std::pair{"small", ShapeOfSize(150.0, 70.0)},
+          std::pair{"large", ShapeOfSize(215.0, 100.0)}}) {
+      generated.push_back({name, shape, GenerateHandMesh(shape, Side::kRight)});
+    }
+    return generated;
+  }();
+  return hands;
 }
 
-const HandMesh& SmallRightHand() {
-  static const HandMesh mesh = GenerateHandMesh(SmallShape(), Side::kRight);
-  return mesh;
-}
+const HandMesh& DefaultRightHand() { return Hands()[0].mesh; }
 
-const HandMesh& LargeRightHand() {
-  static const HandMesh mesh = GenerateHandMesh(LargeShape(), Side::kRight);
-  return mesh;
-}
-
-std::vector<const HandMesh*> AllShapes() {
-  return {&DefaultRightHand(), &SmallRightHand(), &LargeRightHand()};
+Eigen::Vector3d Corner(const HandMesh& mesh, const Eigen::Vector3i& triangle, int corner) {
+  return mesh.vertices[triangle[corner]].cast<double>();
 }
 
 double SignedVolume(const HandMesh& mesh) {
   double six_volumes = 0.0;
   for (const Eigen::Vector3i& t : mesh.triangles) {
-    six_volumes += mesh.vertices[t[0]].cast<double>().dot(
-        mesh.vertices[t[1]].cast<double>().cross(mesh.vertices[t[2]].cast<double>()));
+    six_volumes += Corner(mesh, t, 0).dot(Corner(mesh, t, 1).cross(Corner(mesh, t, 2)));
   }
   return six_volumes / 6.0;
+}
+
+// Directed edges that occur more than once or lack their reverse.
+int NonManifoldEdges(const HandMesh& mesh) {
+  std::map<std::pair<int, int>, int> directed_edges;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    for (int corner = 0; corner < 3; ++corner) ++directed_edges[{t[corner], t[(corner + 1) % 3]}];
+  }
+  int bad = 0;
+  for (const auto& [edge, count] : directed_edges) {
+    const auto reverse = directed_edges.find({edge.second, edge.first});
+    if (count != 1 || reverse == directed_edges.end() || reverse->second != 1) ++bad;
+  }
+  return bad;
+}
+
+int ConnectedComponents(const HandMesh& mesh) {
+  std::vector<int> parent(mesh.vertices.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  const auto find = [&parent](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    parent[find(t[0])] = find(t[1]);
+    parent[find(t[1])] = find(t[2]);
+  }
+  std::set<int> roots;
+  for (int v = 0; v < static_cast<int>(parent.size()); ++v) roots.insert(find(v));
+  return static_cast<int>(roots.size());
 }
 
 // Distance from a point to a triangle (Ericson, Real-Time Collision Detection 5.1.5).
@@ -90,142 +122,160 @@ double PointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
 double DistanceToSurface(const HandMesh& mesh, const Eigen::Vector3d& point) {
   double nearest = std::numeric_limits<double>::infinity();
   for (const Eigen::Vector3i& t : mesh.triangles) {
-    nearest = std::min(nearest, PointTriangleDistance(point, mesh.vertices[t[0]].cast<double>(),
-                                                      mesh.vertices[t[1]].cast<double>(),
-                                                      mesh.vertices[t[2]].cast<double>()));
+    nearest = std::min(nearest, PointTriangleDistance(point, Corner(mesh, t, 0), Corner(mesh, t, 1),
+                                                      Corner(mesh, t, 2)));
   }
   return nearest;
 }
 
+double FingerLength(const HandMesh& mesh, int finger) {
+  const int first = FingerFirstJoint(finger);
+  double length = 0.0;
+  for (int joint = first; joint < first + 3; ++joint) {
+    length += (mesh.joints[joint + 1] - mesh.joints[joint]).norm();
+  }
+  return length;
+}
+
 TEST(MeshGenerator, IsAClosedConsistentlyOrientedManifoldWithOutwardWinding) {
-  for (const HandMesh* mesh : AllShapes()) {
-    // Each directed edge exactly once and its reverse exactly once.
-    std::map<std::pair<int, int>, int> directed_edges;
-    for (const Eigen::Vector3i& t : mesh->triangles) {
-      for (int corner = 0; corner < 3; ++corner) {
-        ++directed_edges[{t[corner], t[(corner + 1) % 3]}];
-      }
-    }
-    int bad_edges = 0;
-    for (const auto& [edge, count] : directed_edges) {
-      const auto reverse = directed_edges.find({edge.second, edge.first});
-      if (count != 1 || reverse == directed_edges.end() || reverse->second != 1) ++bad_edges;
-    }
-    EXPECT_EQ(bad_edges, 0);
-    EXPECT_GT(SignedVolume(*mesh), 0.0);
-    // Every vertex is used.
-    std::vector<bool> used(mesh->vertices.size(), false);
-    for (const Eigen::Vector3i& t : mesh->triangles) {
+  for (const GeneratedHand& hand : Hands()) {
+    EXPECT_EQ(NonManifoldEdges(hand.mesh), 0) << hand.name;
+    EXPECT_GT(SignedVolume(hand.mesh), 0.0) << hand.name;
+    std::vector<bool> used(hand.mesh.vertices.size(), false);
+    for (const Eigen::Vector3i& t : hand.mesh.triangles) {
       for (int corner = 0; corner < 3; ++corner) used[t[corner]] = true;
     }
-    EXPECT_EQ(std::count(used.begin(), used.end(), false), 0);
+    EXPECT_EQ(std::count(used.begin(), used.end(), false), 0) << hand.name << ": unused vertices";
   }
 }
 
-TEST(MeshGenerator, IsOneConnectedPiece) {
-  for (const HandMesh* mesh : AllShapes()) {
-    // Union-find over triangle edges: a finger cut off by a too coarse grid shows here.
-    std::vector<int> parent(mesh->vertices.size());
-    for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
-    const auto find = [&parent](int v) {
-      while (parent[v] != v) v = parent[v] = parent[parent[v]];
-      return v;
-    };
-    for (const Eigen::Vector3i& t : mesh->triangles) {
-      parent[find(t[0])] = find(t[1]);
-      parent[find(t[1])] = find(t[2]);
-    }
-    std::set<int> components;
-    for (size_t i = 0; i < parent.size(); ++i) components.insert(find(static_cast<int>(i)));
-    EXPECT_EQ(components.size(), 1u);
+TEST(MeshGenerator, IsOnePiece) {
+  // A finger cut off by a too coarse grid would be a second piece.
+  for (const GeneratedHand& hand : Hands()) {
+    EXPECT_EQ(ConnectedComponents(hand.mesh), 1) << hand.name;
   }
 }
 
 TEST(MeshGenerator, HasNoDegenerateTriangles) {
-  for (const HandMesh* mesh : AllShapes()) {
+  for (const GeneratedHand& hand : Hands()) {
     double smallest_area = std::numeric_limits<double>::infinity();
-    for (const Eigen::Vector3i& t : mesh->triangles) {
-      ASSERT_NE(t[0], t[1]);
-      ASSERT_NE(t[1], t[2]);
-      ASSERT_NE(t[2], t[0]);
-      const Eigen::Vector3d a = mesh->vertices[t[0]].cast<double>();
-      const Eigen::Vector3d b = mesh->vertices[t[1]].cast<double>();
-      const Eigen::Vector3d c = mesh->vertices[t[2]].cast<double>();
-      smallest_area = std::min(smallest_area, 0.5 * (b - a).cross(c - a).norm());
+    for (const Eigen::Vector3i& t : hand.mesh.triangles) {
+      ASSERT_TRUE(t[0] != t[1] && t[1] != t[2] && t[2] != t[0]) << hand.name;
+      const Eigen::Vector3d a = Corner(hand.mesh, t, 0);
+      smallest_area =
+          std::min(smallest_area,
+                   0.5 * (Corner(hand.mesh, t, 1) - a).cross(Corner(hand.mesh, t, 2) - a).norm());
     }
-    EXPECT_GT(smallest_area, 1e-6);
+    EXPECT_GT(smallest_area, 1e-6) << hand.name;
   }
 }
 
 TEST(MeshGenerator, TriangleCountSuitsTheRenderer) {
   EXPECT_GE(DefaultRightHand().triangles.size(), 8000u);
   EXPECT_LE(DefaultRightHand().triangles.size(), 14000u);
-  for (const HandMesh* mesh : AllShapes()) {
-    EXPECT_GE(mesh->triangles.size(), 5000u);
-    EXPECT_LE(mesh->triangles.size(), 30000u);
+  for (const GeneratedHand& hand : Hands()) {
+    EXPECT_GE(hand.mesh.triangles.size(), 5000u) << hand.name;
+    EXPECT_LE(hand.mesh.triangles.size(), 30000u) << hand.name;
+  }
+}
+
+TEST(MeshGenerator, ExtremeShapesStayValid) {
+  // The coarsest grid on the smallest surface gives the fewest isosurface triangles
+  // (the generator refines the grid to meet its budget); thick fingers crowded onto a
+  // narrow palm nearly touch, where careless simplification joins the two surfaces.
+  HandShape stubby = ShapeOfSize(120.0, 55.0);
+  stubby.finger_thickness = 1.6;
+  stubby.finger_length_ratio.fill(0.7);
+  stubby.forearm_length_mm = 20.0;
+  stubby.voxel_mm = 4.0;
+  HandShape crowded = ShapeOfSize(192.4, 61.4);
+  crowded.finger_thickness = 1.5;
+  crowded.finger_length_ratio = {1.17, 1.12, 1.08, 0.84, 1.04};
+  crowded.forearm_length_mm = 54.4;
+  crowded.voxel_mm = 2.24;
+  for (const HandShape& shape : {stubby, crowded}) {
+    const HandMesh mesh = GenerateHandMesh(shape, Side::kRight);
+    EXPECT_GE(mesh.triangles.size(), 5000u);
+    EXPECT_LE(mesh.triangles.size(), 30000u);
+    EXPECT_EQ(NonManifoldEdges(mesh), 0);
+    EXPECT_EQ(ConnectedComponents(mesh), 1);
+    EXPECT_GT(SignedVolume(mesh), 0.0);
   }
 }
 
 TEST(MeshGenerator, EveryPartLabelOccurs) {
-  for (const HandMesh* mesh : AllShapes()) {
-    const std::vector<std::uint8_t> labels = VertexPartLabels(*mesh);
+  for (const GeneratedHand& hand : Hands()) {
     std::map<int, int> counts;
-    for (const std::uint8_t label : labels) ++counts[label];
+    for (const std::uint8_t label : VertexPartLabels(hand.mesh)) ++counts[label];
     for (int label = 1; label <= kNumPartLabels; ++label) {
-      EXPECT_GT(counts[label], 20) << PartName(label);
+      EXPECT_GT(counts[label], 20) << hand.name << ": " << PartName(label);
     }
-    EXPECT_EQ(counts[kNotHand], 0);
+    EXPECT_EQ(counts[kNotHand], 0) << hand.name;
   }
 }
 
 TEST(MeshGenerator, SkinInfluencesAreValid) {
-  const HandMesh& mesh = DefaultRightHand();
-  ASSERT_EQ(mesh.skin.size(), mesh.vertices.size());
-  for (const SkinInfluences& skin : mesh.skin) {
-    float total = 0.f;
-    for (int slot = 0; slot < 4; ++slot) {
-      const float weight = skin.weights[slot];
-      EXPECT_GE(weight, 0.f);
-      if (weight == 0.f) {
-        EXPECT_EQ(skin.joints[slot], 0);
-      } else {
-        EXPECT_GE(skin.joints[slot], 0);
-        EXPECT_LT(skin.joints[slot], kNumJoints);
-        EXPECT_FALSE(IsTipJoint(skin.joints[slot])) << "tips have no bone";
+  for (const GeneratedHand& hand : Hands()) {
+    ASSERT_EQ(hand.mesh.skin.size(), hand.mesh.vertices.size());
+    for (const SkinInfluences& skin : hand.mesh.skin) {
+      float total = 0.f;
+      for (int slot = 0; slot < 4; ++slot) {
+        const float weight = skin.weights[slot];
+        ASSERT_GE(weight, 0.f);
+        if (weight == 0.f) {
+          ASSERT_EQ(skin.joints[slot], 0) << "unused slots name joint 0";
+        } else {
+          ASSERT_GE(skin.joints[slot], 0);
+          ASSERT_LT(skin.joints[slot], kNumJoints);
+          ASSERT_FALSE(IsTipJoint(skin.joints[slot])) << "tips have no bone";
+        }
+        if (slot > 0) {
+          ASSERT_LE(weight, skin.weights[slot - 1]) << "sorted by decreasing weight";
+          if (weight > 0.f) {
+            ASSERT_NE(skin.joints[slot], skin.joints[slot - 1]) << "one slot per joint";
+          }
+        }
+        total += weight;
       }
-      if (slot > 0) {
-        EXPECT_LE(weight, skin.weights[slot - 1]);
-      }
-      total += weight;
+      ASSERT_GT(skin.weights[0], 0.f);
+      ASSERT_NEAR(total, 1.f, 1e-5f);
     }
-    EXPECT_GT(skin.weights[0], 0.f);
-    EXPECT_NEAR(total, 1.f, 1e-5f);
   }
 }
 
-TEST(MeshGenerator, SkinBlendsSmoothlyAcrossJoints) {
-  // Vertices near the index PIP share their weight between the proximal and middle
-  // phalanges; a vertex far from every joint of the index proximal phalanx has it alone.
+TEST(MeshGenerator, SkinBlendsAcrossJointsAndIsRigidBetweenThem) {
   const HandMesh& mesh = DefaultRightHand();
   int blended_near_pip = 0;
+  int rigid_mid_phalanx = 0;
+  const Eigen::Vector3d middle_of_proximal =
+      0.5 * (mesh.joints[kIndexMcp] + mesh.joints[kIndexPip]);
   for (size_t i = 0; i < mesh.vertices.size(); ++i) {
-    const double to_pip = (mesh.vertices[i].cast<double>() - mesh.joints[kIndexPip]).norm();
+    const Eigen::Vector3d vertex = mesh.vertices[i].cast<double>();
     const SkinInfluences& skin = mesh.skin[i];
-    if (to_pip < 10.0 && skin.weights[1] > 0.2f) ++blended_near_pip;
+    if ((vertex - mesh.joints[kIndexPip]).norm() < 10.0 && skin.weights[1] > 0.2f) {
+      ++blended_near_pip;
+      EXPECT_TRUE((skin.joints[0] == kIndexMcp && skin.joints[1] == kIndexPip) ||
+                  (skin.joints[0] == kIndexPip && skin.joints[1] == kIndexMcp));
+    }
+    if ((vertex - middle_of_proximal).norm() < 11.0) {
+      EXPECT_EQ(skin.joints[0], kIndexMcp);
+      if (skin.weights[0] == 1.f) ++rigid_mid_phalanx;
+    }
   }
   EXPECT_GT(blended_near_pip, 10);
+  EXPECT_GT(rigid_mid_phalanx, 10);
 }
 
 TEST(MeshGenerator, NeverWeightsOneFingerToAnother) {
-  for (const HandMesh* mesh : AllShapes()) {
-    for (const SkinInfluences& skin : mesh->skin) {
+  for (const GeneratedHand& hand : Hands()) {
+    for (const SkinInfluences& skin : hand.mesh.skin) {
       std::set<int> fingers;
       for (int slot = 0; slot < 4; ++slot) {
         if (skin.weights[slot] > 0.f && JointFinger(skin.joints[slot]) >= 0) {
           fingers.insert(JointFinger(skin.joints[slot]));
         }
       }
-      EXPECT_LE(fingers.size(), 1u);
+      ASSERT_LE(fingers.size(), 1u) << hand.name;
     }
   }
 }
@@ -236,13 +286,16 @@ TEST(MeshGenerator, IsBitwiseDeterministic) {
   ASSERT_EQ(again.vertices.size(), first.vertices.size());
   ASSERT_EQ(again.triangles.size(), first.triangles.size());
   EXPECT_EQ(std::memcmp(again.vertices.data(), first.vertices.data(),
-                        first.vertices.size() * sizeof(Eigen::Vector3f)), 0);
+                        first.vertices.size() * sizeof(Eigen::Vector3f)),
+            0);
   EXPECT_EQ(std::memcmp(again.triangles.data(), first.triangles.data(),
-                        first.triangles.size() * sizeof(Eigen::Vector3i)), 0);
+                        first.triangles.size() * sizeof(Eigen::Vector3i)),
+            0);
   for (size_t i = 0; i < first.skin.size(); ++i) {
     ASSERT_EQ(again.skin[i].joints, first.skin[i].joints);
     ASSERT_EQ(std::memcmp(again.skin[i].weights.data(), first.skin[i].weights.data(),
-                          sizeof(first.skin[i].weights)), 0);
+                          sizeof(first.skin[i].weights)),
+              0);
   }
   EXPECT_EQ(std::memcmp(again.joints.data(), first.joints.data(), sizeof(first.joints)), 0);
 }
@@ -252,40 +305,53 @@ TEST(MeshGenerator, LeftHandIsTheMirrorOfTheRight) {
   const HandMesh left = GenerateHandMesh(HandShape{}, Side::kLeft);
   ASSERT_EQ(left.vertices.size(), right.vertices.size());
   ASSERT_EQ(left.triangles.size(), right.triangles.size());
-  const auto as_tuple = [](const Eigen::Vector3f& v) { return std::make_tuple(v.x(), v.y(), v.z()); };
-  std::vector<std::tuple<float, float, float>> mirrored_right, left_set;
-  for (const Eigen::Vector3f& v : right.vertices) {
-    mirrored_right.push_back(as_tuple(Eigen::Vector3f(-v.x(), v.y(), v.z())));
-  }
-  for (const Eigen::Vector3f& v : left.vertices) left_set.push_back(as_tuple(v));
+  using Point = std::tuple<float, float, float>;
+  std::vector<Point> mirrored_right, left_points;
+  for (const Eigen::Vector3f& v : right.vertices) mirrored_right.emplace_back(-v.x(), v.y(), v.z());
+  for (const Eigen::Vector3f& v : left.vertices) left_points.emplace_back(v.x(), v.y(), v.z());
   std::sort(mirrored_right.begin(), mirrored_right.end());
-  std::sort(left_set.begin(), left_set.end());
-  EXPECT_TRUE(mirrored_right == left_set);
+  std::sort(left_points.begin(), left_points.end());
+  EXPECT_TRUE(mirrored_right == left_points);
   for (int joint = 0; joint < kNumJoints; ++joint) {
-    EXPECT_EQ(left.joints[joint].x(), -right.joints[joint].x()) << JointName(joint);
-    EXPECT_EQ(left.joints[joint].y(), right.joints[joint].y()) << JointName(joint);
+    EXPECT_EQ(left.joints[joint], Eigen::Vector3d(-right.joints[joint].x(), right.joints[joint].y(),
+                                                  right.joints[joint].z()))
+        << JointName(joint);
   }
   // The thumb is on -x for a left hand, and the winding still points outward.
   EXPECT_LT(left.joints[kThumbTip].x(), 0.0);
   EXPECT_GT(right.joints[kThumbTip].x(), 0.0);
   EXPECT_GT(SignedVolume(left), 0.0);
+  EXPECT_EQ(NonManifoldEdges(left), 0);
 }
 
 TEST(MeshGenerator, LengthIsWristToMiddleFingertip) {
-  for (const HandMesh* mesh : AllShapes()) {
-    const double requested = mesh == &DefaultRightHand() ? HandShape{}.length_mm
-                             : mesh == &SmallRightHand() ? SmallShape().length_mm
-                                                         : LargeShape().length_mm;
-    EXPECT_NEAR((mesh->joints[kMiddleTip] - mesh->joints[kWrist]).norm(), requested, 1.0);
-    EXPECT_EQ(mesh->joints[kWrist], Eigen::Vector3d::Zero());
+  for (const GeneratedHand& hand : Hands()) {
+    const HandMesh& mesh = hand.mesh;
+    const double length = hand.shape.length_mm;
+    EXPECT_EQ(mesh.joints[kWrist], Eigen::Vector3d::Zero()) << hand.name;
+    EXPECT_NEAR((mesh.joints[kMiddleTip] - mesh.joints[kWrist]).norm(), length, 1.0) << hand.name;
     // The farthest surface point from the wrist is the middle fingertip.
-    size_t farthest = 0;
-    for (size_t i = 1; i < mesh->vertices.size(); ++i) {
-      if (mesh->vertices[i].squaredNorm() > mesh->vertices[farthest].squaredNorm()) farthest = i;
+    const auto farthest = std::max_element(
+        mesh.vertices.begin(), mesh.vertices.end(),
+        [](const Eigen::Vector3f& a, const Eigen::Vector3f& b) { return a.norm() < b.norm(); });
+    EXPECT_NEAR(farthest->norm(), length, 0.5) << hand.name;
+    EXPECT_LT((farthest->cast<double>() - mesh.joints[kMiddleTip]).norm(), 2.0) << hand.name;
+  }
+}
+
+TEST(MeshGenerator, KnucklesSpanThePalmWidth) {
+  for (const GeneratedHand& hand : Hands()) {
+    // Surface extent in x level with the index and pinky knuckles, clear of the thumb.
+    double most_radial = 0.0, most_ulnar = 0.0;
+    for (const Eigen::Vector3f& v : hand.mesh.vertices) {
+      if (std::abs(v.y() - hand.mesh.joints[kIndexMcp].y()) < 2.0 && v.x() > 0) {
+        most_radial = std::max<double>(most_radial, v.x());
+      }
+      if (std::abs(v.y() - hand.mesh.joints[kPinkyMcp].y()) < 2.0 && v.x() < 0) {
+        most_ulnar = std::min<double>(most_ulnar, v.x());
+      }
     }
-    const Eigen::Vector3d far_point = mesh->vertices[farthest].cast<double>();
-    EXPECT_NEAR(far_point.norm(), requested, 1.0);
-    EXPECT_LT((far_point - mesh->joints[kMiddleTip]).norm(), 3.0);
+    EXPECT_NEAR(most_radial - most_ulnar, hand.shape.palm_width_mm, 1.0) << hand.name;
   }
 }
 
@@ -294,42 +360,39 @@ TEST(MeshGenerator, FollowsTheMeshFrame) {
   // Fingers along -y, forearm along +y, thumb on +x, index on the thumb side of the pinky.
   for (int finger = kIndex; finger <= kPinky; ++finger) {
     const int first = FingerFirstJoint(finger);
-    EXPECT_LT(mesh.joints[first + 3].y(), mesh.joints[first].y()) << JointName(first);
+    EXPECT_LT(mesh.joints[first + 3].y(), mesh.joints[first].y() - 40.0) << JointName(first);
   }
-  EXPECT_GT(mesh.joints[kForearm].y(), HandShape{}.forearm_length_mm - 1e-9);
+  EXPECT_DOUBLE_EQ(mesh.joints[kForearm].y(), HandShape{}.forearm_length_mm);
   EXPECT_GT(mesh.joints[kIndexMcp].x(), mesh.joints[kPinkyMcp].x());
-  // The thumb leaves the index direction at 40 to 55 degrees.
+  // The thumb leaves the index direction at 40 to 55 degrees and leans toward the palm
+  // side (-z).
   const Eigen::Vector3d index = (mesh.joints[kIndexTip] - mesh.joints[kIndexMcp]).normalized();
   const Eigen::Vector3d thumb = (mesh.joints[kThumbTip] - mesh.joints[kThumbMcp]).normalized();
-  const double angle = std::acos(index.dot(thumb)) * 180.0 / 3.14159265358979;
-  EXPECT_GT(angle, 40.0);
-  EXPECT_LT(angle, 55.0);
+  const double angle_degrees = std::acos(index.dot(thumb)) * 180.0 / 3.14159265358979;
+  EXPECT_GT(angle_degrees, 40.0);
+  EXPECT_LT(angle_degrees, 55.0);
+  EXPECT_LT(mesh.joints[kThumbTip].z(), 0.0);
 }
 
-TEST(MeshGenerator, KnuckleWidthIsThePalmWidth) {
-  for (const HandShape& shape : {HandShape{}, SmallShape(), LargeShape()}) {
-    const HandMesh& mesh = shape.length_mm == SmallShape().length_mm ? SmallRightHand()
-                           : shape.length_mm == LargeShape().length_mm ? LargeRightHand()
-                                                                       : DefaultRightHand();
-    // Surface extent in x within a slice through the index and pinky knuckles, clear of
-    // the thumb.
-    double min_x = 0.0, max_x = 0.0;
-    const double index_y = mesh.joints[kIndexMcp].y();
-    const double pinky_y = mesh.joints[kPinkyMcp].y();
-    for (const Eigen::Vector3f& v : mesh.vertices) {
-      if (std::abs(v.y() - index_y) < 2.0 && v.x() > 0) max_x = std::max<double>(max_x, v.x());
-      if (std::abs(v.y() - pinky_y) < 2.0 && v.x() < 0) min_x = std::min<double>(min_x, v.x());
-    }
-    EXPECT_NEAR(max_x - min_x, shape.palm_width_mm, 2.5);
+TEST(MeshGenerator, FingerLengthRatiosScaleTheirFingerOnly) {
+  HandShape coarse;
+  coarse.voxel_mm = 4.0;  // joints do not depend on the grid; keep this test quick
+  HandShape longer_ring = coarse;
+  longer_ring.finger_length_ratio[kRing] = 1.2;
+  const HandMesh reference = GenerateHandMesh(coarse, Side::kRight);
+  const HandMesh changed = GenerateHandMesh(longer_ring, Side::kRight);
+  EXPECT_NEAR(FingerLength(changed, kRing), 1.2 * FingerLength(reference, kRing), 1e-9);
+  for (const int finger : {kThumb, kIndex, kMiddle, kPinky}) {
+    EXPECT_NEAR(FingerLength(changed, finger), FingerLength(reference, finger), 1e-9);
   }
 }
 
 TEST(MeshGenerator, TipJointsLieOnTheSurface) {
-  for (const HandMesh* mesh : AllShapes()) {
+  for (const GeneratedHand& hand : Hands()) {
     for (int finger = 0; finger < kNumFingers; ++finger) {
       const int tip = FingerFirstJoint(finger) + 3;
-      EXPECT_LT(DistanceToSurface(*mesh, mesh->joints[tip]), 0.5 * HandShape{}.voxel_mm)
-          << JointName(tip);
+      EXPECT_LT(DistanceToSurface(hand.mesh, hand.mesh.joints[tip]), 0.5)
+          << hand.name << ": " << JointName(tip);
     }
   }
 }
@@ -343,7 +406,7 @@ TEST(MeshGenerator, SetShapeKeyParsesAndValidates) {
   SetShapeKey("voxel_mm", "2.5e0", &shape);
   EXPECT_EQ(shape.voxel_mm, 2.5);
 
-  const auto message = [&shape](std::string_view key, std::string_view value) {
+  const auto error_message = [&shape](std::string_view key, std::string_view value) {
     try {
       SetShapeKey(key, value, &shape);
     } catch (const InputError& error) {
@@ -351,23 +414,29 @@ TEST(MeshGenerator, SetShapeKeyParsesAndValidates) {
     }
     return std::string("no error");
   };
-  EXPECT_THAT(message("length_mm", "abc"), HasSubstr("'length_mm'"));
-  EXPECT_THAT(message("length_mm", "abc"), HasSubstr("not a number"));
-  EXPECT_THAT(message("length_mm", "185mm"), HasSubstr("not a number"));
-  EXPECT_THAT(message("length_mm", ""), HasSubstr("not a number"));
-  EXPECT_THAT(message("length_mm", "300"), HasSubstr("'length_mm': value 300 is outside [120, 260]"));
-  EXPECT_THAT(message("palm_width_mm", "nan"), HasSubstr("outside"));
-  EXPECT_THAT(message("pinky_length_ratio", "1e999"), HasSubstr("'pinky_length_ratio'"));
-  EXPECT_THAT(message("lenght_mm", "185"), HasSubstr("unknown shape key 'lenght_mm'"));
-  EXPECT_THAT(message("lenght_mm", "185"), HasSubstr("length_mm"));
+  EXPECT_EQ(error_message("length_mm", "abc"),
+            "shape key 'length_mm': value 'abc' is not a number");
+  EXPECT_THAT(error_message("length_mm", "185mm"), HasSubstr("not a number"));
+  EXPECT_THAT(error_message("length_mm", " 185"), HasSubstr("not a number"));
+  EXPECT_THAT(error_message("length_mm", ""), HasSubstr("not a number"));
+  EXPECT_EQ(error_message("length_mm", "300"),
+            "shape key 'length_mm': value 300 is outside [120, 260]");
+  EXPECT_THAT(error_message("palm_width_mm", "nan"),
+              HasSubstr("'palm_width_mm': value nan is outside"));
+  EXPECT_THAT(error_message("pinky_length_ratio", "1e999"), HasSubstr("'pinky_length_ratio'"));
+  EXPECT_THAT(error_message("lenght_mm", "185"),
+              HasSubstr("unknown shape key 'lenght_mm' (valid: "));
+  EXPECT_THAT(error_message("lenght_mm", "185"), HasSubstr("length_mm"));
   EXPECT_EQ(shape.length_mm, 200.0) << "a rejected value leaves the shape unchanged";
 }
 
-TEST(MeshGenerator, HelpListsEveryKey) {
+TEST(MeshGenerator, HelpListsEveryKeyWithItsRange) {
   const std::string help = ShapeKeysHelp();
-  for (const char* key : {"length_mm", "palm_width_mm", "finger_thickness", "thumb_length_ratio",
-                          "index_length_ratio", "middle_length_ratio", "ring_length_ratio",
-                          "pinky_length_ratio", "forearm_length_mm", "voxel_mm"}) {
+  for (const char* key :
+       {"length_mm [120, 260]", "palm_width_mm [55, 120]", "finger_thickness [0.6, 1.6]",
+        "thumb_length_ratio [0.7, 1.3]", "index_length_ratio", "middle_length_ratio",
+        "ring_length_ratio", "pinky_length_ratio", "forearm_length_mm [20, 150]",
+        "voxel_mm [0.8, 4]"}) {
     EXPECT_THAT(help, HasSubstr(key));
   }
   EXPECT_EQ(std::count(help.begin(), help.end(), '\n'), 10);
@@ -380,11 +449,14 @@ TEST(MeshGenerator, RejectsShapesOutsideTheRanges) {
     GenerateHandMesh(shape, Side::kRight);
     FAIL() << "expected InputError";
   } catch (const InputError& error) {
-    EXPECT_THAT(error.what(), HasSubstr("finger_thickness"));
+    EXPECT_THAT(error.what(), HasSubstr("'finger_thickness': value 2 is outside [0.6, 1.6]"));
   }
   shape = HandShape{};
   shape.finger_length_ratio[kThumb] = 0.1;
   EXPECT_THROW(GenerateHandMesh(shape, Side::kLeft), InputError);
+  shape = HandShape{};
+  shape.voxel_mm = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(GenerateHandMesh(shape, Side::kRight), InputError);
 }
 
 }  // namespace

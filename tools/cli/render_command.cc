@@ -59,17 +59,12 @@ std::vector<sim::Primitive> ScenePrimitives(const SceneOptions& options) {
     primitives.push_back(wall);
   }
   for (const std::string& text : options.spheres) {
-    const size_t last = text.rfind(',');
+    const std::vector<double> values = ParseNumberList(text, 4, "--sphere");
     sim::Primitive sphere;
     sphere.type = sim::Primitive::Type::kSphere;
-    sphere.center = ParseTriple(text.substr(0, last), "--sphere");
-    try {
-      sphere.radius = last == std::string::npos ? 0.0 : std::stod(text.substr(last + 1));
-    } catch (const std::exception&) {
-      sphere.radius = 0.0;
-    }
-    if (!(sphere.radius > 0.0))
-      throw sim::InputError("--sphere '" + text + "': expected X,Y,Z,R with R > 0");
+    sphere.center = Eigen::Vector3d(values[0], values[1], values[2]);
+    sphere.radius = values[3];
+    if (!(sphere.radius > 0.0)) throw sim::InputError("--sphere '" + text + "': radius must be > 0");
     primitives.push_back(sphere);
   }
   return primitives;

@@ -1,5 +1,6 @@
 #include "tools/cli/render_job.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -119,15 +120,32 @@ void AddCameraOptions(CLI::App* app, CameraOptions* options) {
       ->capture_default_str();
 }
 
-Eigen::Vector3d ParseTriple(const std::string& text, const std::string& option) {
+std::vector<double> ParseNumberList(const std::string& text, size_t count,
+                                    const std::string& option) {
+  std::vector<double> values;
   std::istringstream stream(text);
-  Eigen::Vector3d value;
-  char comma1 = 0, comma2 = 0;
-  stream >> value.x() >> comma1 >> value.y() >> comma2 >> value.z();
-  if (!stream || comma1 != ',' || comma2 != ',' || !stream.eof() || !value.allFinite()) {
-    throw sim::InputError(option + ": '" + text + "' is not three numbers X,Y,Z");
+  std::string item;
+  while (std::getline(stream, item, ',')) {
+    size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(value)) break;
+    values.push_back(value);
   }
-  return value;
+  if (values.size() != count || text.empty() || text.back() == ',') {
+    throw sim::InputError(option + ": '" + text + "' is not " + std::to_string(count) +
+                          " comma-separated numbers");
+  }
+  return values;
+}
+
+Eigen::Vector3d ParseTriple(const std::string& text, const std::string& option) {
+  const std::vector<double> values = ParseNumberList(text, 3, option);
+  return {values[0], values[1], values[2]};
 }
 
 Eigen::Isometry3d CameraFromWorld(const CameraOptions& options) {

@@ -26,7 +26,7 @@ struct RunResult {
 
 // Runs the program with its output in a file of the calling test's own directory
 // (ctest runs tests in parallel).
-RunResult Run(const std::string& arguments) {
+RunResult RunHandloop(const std::string& arguments) {
   const std::string log = ::testing::TempDir() + "/handloop_cli_" +
                           ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".txt";
   const std::string command = std::string(HANDLOOP_CLI) + " " + arguments + " > " + log + " 2>&1";
@@ -52,7 +52,7 @@ class CliTest : public ::testing::Test {
   // no output directory.
   void ExpectBadInput(const std::string& arguments, const std::string& message) {
     const std::string out = dir_ + "/out";
-    const RunResult result = Run("render --out " + out + " " + arguments);
+    const RunResult result = RunHandloop("render --out " + out + " " + arguments);
     EXPECT_EQ(result.exit_code, 2) << arguments << "\n" << result.output;
     EXPECT_THAT(result.output, HasSubstr(message)) << arguments;
     EXPECT_FALSE(fs::exists(out)) << arguments;
@@ -65,19 +65,19 @@ class CliTest : public ::testing::Test {
 };
 
 TEST_F(CliTest, HelpListsTheSubcommands) {
-  const RunResult result = Run("--help");
+  const RunResult result = RunHandloop("--help");
   EXPECT_EQ(result.exit_code, 0);
   for (const char* command : {"mesh", "render", "demo"})
     EXPECT_THAT(result.output, HasSubstr(command));
-  EXPECT_EQ(Run("render --help").exit_code, 0);
-  EXPECT_EQ(Run("").exit_code, 2);
-  EXPECT_EQ(Run("fly").exit_code, 2);
+  EXPECT_EQ(RunHandloop("render --help").exit_code, 0);
+  EXPECT_EQ(RunHandloop("").exit_code, 2);
+  EXPECT_EQ(RunHandloop("fly").exit_code, 2);
 }
 
 TEST_F(CliTest, RenderWritesDepthLabelsPreviewAndFrames) {
   const std::string out = dir_ + "/render";
   const RunResult result =
-      Run("render --mesh " + mesh_ +
+      RunHandloop("render --mesh " + mesh_ +
           " --pose fist --dof index_mcp_flex=10 --frames 2 --wall-mm 600 --out " + out);
   ASSERT_EQ(result.exit_code, 0) << result.output;
   for (const char* file :
@@ -106,9 +106,9 @@ TEST_F(CliTest, RenderWritesDepthLabelsPreviewAndFrames) {
   }
   EXPECT_EQ(count, 2);
   // An existing output is kept unless --overwrite.
-  EXPECT_EQ(Run("render --mesh " + mesh_ + " --out " + out).exit_code, 2);
+  EXPECT_EQ(RunHandloop("render --mesh " + mesh_ + " --out " + out).exit_code, 2);
   EXPECT_TRUE(fs::exists(out + "/depth/000001.png"));
-  EXPECT_EQ(Run("render --mesh " + mesh_ + " --overwrite --out " + out).exit_code, 0);
+  EXPECT_EQ(RunHandloop("render --mesh " + mesh_ + " --overwrite --out " + out).exit_code, 0);
   EXPECT_FALSE(fs::exists(out + "/depth/000001.png"));
 }
 
@@ -118,8 +118,9 @@ TEST_F(CliTest, BadInputGivesOneMessageExitTwoAndNoOutput) {
   ExpectBadInput("--mesh " + mesh_ + " --dof index_knuckle=3", "unknown DOF 'index_knuckle'");
   ExpectBadInput("--mesh " + mesh_ + " --dof index_pip_flex=170", "outside its limits");
   ExpectBadInput("--mesh " + mesh_ + " --position-mm 1,2",
-                 "--position-mm: '1,2' is not three numbers");
-  ExpectBadInput("--mesh " + mesh_ + " --sphere 0,0,300", "--sphere '0,0,300'");
+                 "--position-mm: '1,2' is not 3 comma-separated numbers");
+  ExpectBadInput("--mesh " + mesh_ + " --sphere 0,0,300", "--sphere: '0,0,300' is not 4");
+  ExpectBadInput("--mesh " + mesh_ + " --sphere 0,0,300,-5", "radius must be > 0");
   ExpectBadInput("--mesh " + mesh_ + " --frames 0", "--frames");
   ExpectBadInput("--mesh " + mesh_ + " --threads many", "--threads");
   ExpectBadInput("--mesh " + mesh_ + " --side middle", "--side");
@@ -129,13 +130,13 @@ TEST_F(CliTest, BadInputGivesOneMessageExitTwoAndNoOutput) {
 
 TEST_F(CliTest, MeshRefusesBadShapeKeysAndWritesNothing) {
   const std::string out = dir_ + "/hand.glb";
-  RunResult result = Run("mesh --out " + out + " --shape lenght_mm=180");
+  RunResult result = RunHandloop("mesh --out " + out + " --shape lenght_mm=180");
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("lenght_mm"));
-  result = Run("mesh --out " + out + " --shape length_mm=5000");
+  result = RunHandloop("mesh --out " + out + " --shape length_mm=5000");
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("length_mm"));
-  result = Run("mesh --out " + out + " --shape length_mm");
+  result = RunHandloop("mesh --out " + out + " --shape length_mm");
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_FALSE(fs::exists(out));
 }

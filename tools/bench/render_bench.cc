@@ -1,0 +1,202 @@
+// Depth renderer benchmarks on a deforming ~10k-triangle sphere at hand distance.
+//
+// BM_RenderRefitSphere stands in for the full per-frame pipeline (vertex write as a
+// stand-in for skinning, BVH refit, depth + labels) until BM_RenderClean renders the
+// real hand. The fps counter is frames per wall-clock second.
+#include <benchmark/benchmark.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "sim/camera.h"
+#include "sim/render.h"
+
+namespace handloop::sim {
+namespace {
+
+constexpr int kSphereFrequency = 22;  // 20 * 22^2 = 9680 triangles
+constexpr double kSphereRadius = 60.0;
+const Eigen::Vector3d kSphereCenter(0.0, 0.0, 400.0);
+
+struct UnitIcosphere {
+  std::vector<Eigen::Vector3d> directions;  // unit vertex directions
+  std::vector<Eigen::Vector3i> triangles;
+};
+
+// A geodesic sphere: each icosahedron face cut into frequency^2 triangles; shared
+// vertices are found by their exact barycentric key, so the mesh is watertight.
+UnitIcosphere MakeUnitIcosphere(int frequency) {
+  const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
+  const std::array<Eigen::Vector3d, 12> corners = {
+      Eigen::Vector3d(-1, phi, 0), {1, phi, 0},   {-1, -phi, 0}, {1, -phi, 0},
+      {0, -1, phi},                {0, 1, phi},   {0, -1, -phi}, {0, 1, -phi},
+      {phi, 0, -1},                {phi, 0, 1},   {-phi, 0, -1}, {-phi, 0, 1}};
+  const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                            {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                            {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                            {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
+  UnitIcosphere sphere;
+  std::map<std::array<int, 6>, int> index_of;
+  const auto vertex = [&](const int face[3], int i, int j) {
+    std::array<std::pair<int, int>, 3> terms = {
+        {{face[0], frequency - i - j}, {face[1], i}, {face[2], j}}};
+    std::sort(terms.begin(), terms.end());
+    std::array<int, 6> key;
+    key.fill(-1);
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();
+    int slot = 0;
+    for (const auto& [corner, weight] : terms) {
+      if (weight == 0) continue;
+      key[slot++] = corner;
+      key[slot++] = weight;
+      point += weight * corners[corner];
+    }
+    const auto [it, inserted] = index_of.emplace(key, static_cast<int>(sphere.directions.size()));
+    if (inserted) sphere.directions.push_back(point.normalized());
+    return it->second;
+  };
+  for (const auto& face : faces) {
+    for (int i = 0; i < frequency; ++i) {
+      for (int j = 0; i + j < frequency; ++j) {
+        sphere.triangles.emplace_back(vertex(face, i, j), vertex(face, i + 1, j),
+                                      vertex(face, i, j + 1));
+        if (i + j + 1 < frequency) {
+          sphere.triangles.emplace_back(vertex(face, i + 1, j), vertex(face, i + 1, j + 1),
+                                        vertex(face, i, j + 1));
+        }
+      }
+    }
+  }
+  return sphere;
+}
+
+const UnitIcosphere& BenchSphere() {
+  static const UnitIcosphere sphere = MakeUnitIcosphere(kSphereFrequency);
+  return sphere;
+}
+
+CameraIntrinsics Intrinsics(int width, int height) {
+  // The default Senz3D field of view at any resolution.
+  const CameraIntrinsics senz3d;
+  const double scale = static_cast<double>(width) / senz3d.width;
+  CameraIntrinsics intrinsics;
+  intrinsics.width = width;
+  intrinsics.height = height;
+  intrinsics.fx = senz3d.fx * scale;
+  intrinsics.fy = senz3d.fy * scale;
+  intrinsics.cx = width / 2.0;
+  intrinsics.cy = height / 2.0;
+  return intrinsics;
+}
+
+// Five part labels in latitude bands, so the label lookup does real work.
+std::vector<std::uint8_t> BandLabels(const UnitIcosphere& sphere) {
+  std::vector<std::uint8_t> labels;
+  for (const Eigen::Vector3d& d : sphere.directions) {
+    labels.push_back(static_cast<std::uint8_t>(1 + std::min(4, static_cast<int>((d.y() + 1.0) * 2.5))));
+  }
+  return labels;
+}
+
+// Frame `frame` of a wobbling, drifting sphere: a cheap stand-in for skinning.
+void WriteSphereFrame(const UnitIcosphere& sphere, std::int64_t frame, float* vertices) {
+  const double phase = 0.05 * static_cast<double>(frame);
+  const Eigen::Vector3d center =
+      kSphereCenter + Eigen::Vector3d(10.0 * std::sin(0.7 * phase), 5.0 * std::cos(0.3 * phase), 0.0);
+  const double wobble = 3.0 * std::sin(phase);
+  for (size_t i = 0; i < sphere.directions.size(); ++i) {
+    const Eigen::Vector3d& d = sphere.directions[i];
+    const Eigen::Vector3d p = center + (kSphereRadius + wobble * d.x() * d.y()) * d;
+    vertices[3 * i + 0] = static_cast<float>(p.x());
+    vertices[3 * i + 1] = static_cast<float>(p.y());
+    vertices[3 * i + 2] = static_cast<float>(p.z());
+  }
+}
+
+enum class Stage { kFull, kCommitOnly, kRenderOnly };
+
+void RunSphereBenchmark(benchmark::State& state, int width, int height, int threads,
+                        Stage stage, bool background_plane) {
+  const UnitIcosphere& sphere = BenchSphere();
+  DepthRenderer renderer(Intrinsics(width, height), sphere.triangles,
+                         static_cast<int>(sphere.directions.size()), BandLabels(sphere), threads);
+  if (background_plane) {
+    Primitive plane;
+    plane.type = Primitive::Type::kPlane;
+    plane.center = {0.0, 0.0, 700.0};
+    plane.normal = {0.0, -0.2, 1.0};
+    plane.object_id = kObjectBackground;
+    renderer.SetPrimitives({plane});
+  }
+  const RenderOutputs outputs{/*depth=*/true, /*labels=*/true, /*object_ids=*/false,
+                              /*normals=*/false};
+  RenderedFrame frame;
+  WriteSphereFrame(sphere, 0, renderer.MutableVertices());
+  renderer.CommitVertices();
+  std::int64_t frame_index = 0, rays = 0, hand_hits = 0;
+  for (auto _ : state) {
+    ++frame_index;
+    if (stage != Stage::kRenderOnly) {
+      WriteSphereFrame(sphere, frame_index, renderer.MutableVertices());
+      renderer.CommitVertices();
+    }
+    if (stage != Stage::kCommitOnly) {
+      renderer.Render(outputs, &frame);
+      rays += renderer.stats().rays_cast;
+      hand_hits += renderer.stats().hand_hits;
+      benchmark::DoNotOptimize(frame.depth_16u.data);
+    }
+  }
+  const auto frames = static_cast<double>(state.iterations());
+  state.SetItemsProcessed(state.iterations());
+  state.counters["fps"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+  if (stage != Stage::kCommitOnly) {
+    state.counters["rays_per_second"] =
+        benchmark::Counter(static_cast<double>(rays), benchmark::Counter::kIsRate);
+    state.counters["rays_per_frame"] = static_cast<double>(rays) / frames;
+    state.counters["hand_pixels"] = static_cast<double>(hand_hits) / frames;
+  }
+  state.counters["triangles"] = static_cast<double>(sphere.triangles.size());
+}
+
+void BM_RenderRefitSphere(benchmark::State& state, int width, int height, int threads) {
+  RunSphereBenchmark(state, width, height, threads, Stage::kFull, false);
+}
+void BM_RenderRefitSphereOnPlane(benchmark::State& state, int width, int height) {
+  RunSphereBenchmark(state, width, height, 1, Stage::kFull, true);
+}
+// The two halves of BM_RenderRefitSphere/320x240.
+void BM_CommitSphereVertices(benchmark::State& state) {
+  RunSphereBenchmark(state, 320, 240, 1, Stage::kCommitOnly, false);
+}
+void BM_RenderSphereNoRefit(benchmark::State& state) {
+  RunSphereBenchmark(state, 320, 240, 1, Stage::kRenderOnly, false);
+}
+
+// Real time: with render threads > 1 the calling thread's CPU time undercounts.
+BENCHMARK_CAPTURE(BM_RenderRefitSphere, 320x240, 320, 240, 1)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_RenderRefitSphere, 640x480, 640, 480, 1)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_RenderRefitSphere, 320x240/render_threads:2, 320, 240, 2)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_RenderRefitSphere, 640x480/render_threads:2, 640, 480, 2)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK_CAPTURE(BM_RenderRefitSphereOnPlane, 320x240, 320, 240)
+    ->Unit(benchmark::kMicrosecond)
+    ->UseRealTime();
+BENCHMARK(BM_CommitSphereVertices)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_RenderSphereNoRefit)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+}  // namespace
+}  // namespace handloop::sim
