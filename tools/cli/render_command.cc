@@ -21,7 +21,7 @@ std::string DefaultMeshPath() {
 }
 
 struct SceneOptions {
-  std::string position_mm = "0,0,400";
+  std::string position_mm = "0,50,400";  // wrist below the centre: the hand is centred
   std::string rotation_deg = "0,0,0";
   double wall_mm = 0.0;
   std::vector<std::string> spheres;
@@ -167,6 +167,7 @@ Command AddDemoCommand(CLI::App& parent) {
             job.rig = &rig;
             job.intrinsics = options->camera.intrinsics;
             job.threads = options->scene.threads;
+            job.contact_sheet = true;
             for (const std::string& name : sim::NamedPoseNames()) {
               RenderFrame frame;
               frame.pose_name = name;

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "sim/input_error.h"
@@ -71,6 +72,22 @@ nlohmann::json FrameJson(const RenderJob& job, int index, const sim::FrameGround
             {"cy", in.cy}}},
           {"keypoints_camera_mm", keypoints_camera},
           {"keypoints_pixels", keypoints_pixels}};
+}
+
+// Previews side by side, four to a row, each captioned with its pose name.
+cv::Mat ContactSheet(const std::vector<cv::Mat>& previews, const std::vector<std::string>& names) {
+  constexpr int kColumns = 4;
+  const int rows = (static_cast<int>(previews.size()) + kColumns - 1) / kColumns;
+  const cv::Size cell = previews.front().size();
+  cv::Mat sheet(rows * cell.height, kColumns * cell.width, CV_8UC3, cv::Scalar(0, 0, 0));
+  for (size_t i = 0; i < previews.size(); ++i) {
+    const cv::Rect where((i % kColumns) * cell.width, (i / kColumns) * cell.height, cell.width,
+                         cell.height);
+    previews[i].copyTo(sheet(where));
+    cv::putText(sheet, names[i], where.tl() + cv::Point(6, 18), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+  }
+  return sheet;
 }
 
 }  // namespace
@@ -168,12 +185,22 @@ void WriteRenderJob(const RenderJob& job, const StagedDirectory& output) {
   const auto preview_dir = output.Subdirectory("preview");
   std::ofstream frames(output.path() / "frames.jsonl");
   sim::RenderedFrame frame;
+  std::vector<cv::Mat> previews;
+  std::vector<std::string> names;
   for (int index = 0; index < static_cast<int>(job.frames.size()); ++index) {
     const sim::FrameGroundTruth truth = renderer.Render(job.frames[index].scene, outputs, &frame);
     WritePng(depth_dir / FrameFileName(index), frame.depth_16u);
     WritePng(labels_dir / FrameFileName(index), frame.labels);
-    WritePng(preview_dir / FrameFileName(index), sim::MakePreview(frame));
+    const cv::Mat preview = sim::MakePreview(frame);
+    WritePng(preview_dir / FrameFileName(index), preview);
     frames << FrameJson(job, index, truth).dump() << "\n";
+    if (job.contact_sheet) {
+      previews.push_back(preview);
+      names.push_back(job.frames[index].pose_name);
+    }
+  }
+  if (job.contact_sheet && !previews.empty()) {
+    WritePng(output.path() / "contact_sheet.png", ContactSheet(previews, names));
   }
   frames.close();
   if (!frames)

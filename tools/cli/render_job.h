@@ -48,10 +48,12 @@ struct RenderJob {
   sim::CameraIntrinsics intrinsics;
   std::vector<RenderFrame> frames;
   int threads = 1;
+  bool contact_sheet = false;  // also write contact_sheet.png: every preview, captioned
 };
 
 // Writes depth/NNNNNN.png (16-bit mm), labels/NNNNNN.png, preview/NNNNNN.png and
-// frames.jsonl (one JSON object per frame) into the staged directory.
+// frames.jsonl (one JSON object per frame) into the staged directory, and
+// contact_sheet.png if asked.
 void WriteRenderJob(const RenderJob& job, const StagedDirectory& output);
 
 }  // namespace handloop::cli
