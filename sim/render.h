@@ -6,6 +6,15 @@
 // All geometry is given in the camera frame, millimetres.
 //
 // Output is a pure function of the inputs: bitwise identical for any thread count.
+// The mesh is ray cast with Embree in 8-ray packets over 4 x 2 pixel tiles, only in
+// tiles its projection can cover; primitives are intersected analytically in double
+// precision. CommitVertices and Render set flush-to-zero / denormals-are-zero on the
+// calling thread while they run and restore the caller's mode afterwards.
+//
+// Embree runs on one internal thread, so BVH builds and refits never depend on the
+// thread count. Embree 3 built with TBB (Debian's) implements that by limiting TBB's
+// process-wide parallelism to 1 while any DepthRenderer exists: other TBB users in
+// the process (e.g. VTK's SMP tools) run single-threaded meanwhile.
 #ifndef HANDLOOP_SIM_RENDER_H_
 #define HANDLOOP_SIM_RENDER_H_
 
@@ -92,8 +101,8 @@ class DepthRenderer {
   // it each frame rather than keeping the pointer.
   float* MutableVertices();
   // Refits the BVH to the vertices written since the last commit (the first commit
-  // builds it). The mesh is not rebuilt, so keep the topology's triangles small
-  // relative to their motion for good trace speed.
+  // builds it; later ones keep its tree and only update bounds, over 10x cheaper
+  // than a rebuild). Throws std::runtime_error when Embree fails.
   void CommitVertices();
 
   // Replaces the primitives. Throws std::invalid_argument naming the first bad one
@@ -101,14 +110,14 @@ class DepthRenderer {
   void SetPrimitives(std::vector<Primitive> primitives);
 
   // Renders every pixel; only rays that can hit the mesh's or a primitive's
-  // projected bounds are cast, the rest are written as misses. Only surfaces in
-  // front of the camera (z > 0) are seen; on equal depth the mesh wins over
-  // primitives and earlier primitives over later ones. The requested images are
-  // (re)allocated only when their size or type is wrong, so they reuse the frame's
-  // buffers: clone an image to keep it past the next Render into the same frame.
-  // Images not requested are released. Throws std::logic_error if the mesh's
-  // vertices were never committed or were written (MutableVertices) since the last
-  // commit.
+  // projected bounds are traced or intersected, the rest are written as misses.
+  // Only surfaces in front of the camera (z > 0) are seen; on equal depth the mesh
+  // wins over primitives and earlier primitives over later ones. The requested
+  // images are (re)allocated only when their size or type is wrong, so they reuse
+  // the frame's buffers: clone an image to keep it past the next Render into the
+  // same frame. Images not requested are released. Throws std::logic_error if the
+  // mesh's vertices were never committed or were written (MutableVertices) since
+  // the last commit, std::runtime_error when Embree fails.
   void Render(const RenderOutputs& outputs, RenderedFrame* frame);
 
   const RenderStats& stats() const;

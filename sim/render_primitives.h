@@ -1,5 +1,6 @@
-// Internals of the depth renderer (render.h): pixel rectangles, projected bounds and
-// the analytic ray casts of its primitives. Not part of the public API.
+// Internals of the depth renderer (render.h) that do not touch Embree: pixel
+// rectangles, projected bounds, the mesh's tile coverage, the analytic ray casts of
+// the primitives, the render thread pool and the denormal mode. Not public API.
 //
 // Every ray starts at the camera centre and has a direction whose z component is 1,
 // so a ray parameter t is the z depth of the hit.
@@ -7,7 +8,13 @@
 #define HANDLOOP_SIM_RENDER_PRIMITIVES_H_
 
 #include <Eigen/Core>
+#include <condition_variable>
 #include <cstdint>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+#include <vector>
 
 #include "sim/camera.h"
 #include "sim/render.h"
@@ -37,6 +44,52 @@ PixelRect Union(const PixelRect& a, const PixelRect& b);
 PixelRect ProjectedBounds(const CameraIntrinsics& intrinsics, const Eigen::Vector3d& lo,
                           const Eigen::Vector3d& hi);
 
+// Which tiles of a fixed tile grid (tile (0, 0) at pixel (0, 0)) may hold a pixel
+// whose centre ray hits a triangle mesh. The triangles are grouped once, by
+// topology alone, into small connected patches; a tile is marked when it holds a
+// pixel centre inside the projected 2D bounding box of some patch. A patch stays
+// compact under any deformation, so this marks little more than the silhouette at
+// a fraction of the cost of bounding every triangle.
+class TileCoverage {
+ public:
+  // indices: 3 per triangle, each < num_vertices. Tile sizes are powers of two.
+  // Images up to 2^24 pixels a side (float pixel coordinates stay exact).
+  TileCoverage(const CameraIntrinsics& intrinsics, int tile_width, int tile_height,
+               const std::vector<unsigned>& indices, int num_vertices);
+
+  // Marks the tiles of the mesh with these vertices (x y z floats per vertex,
+  // camera frame). Returns false, marking nothing, when a vertex lies too near or
+  // behind the camera plane for its projection to bound anything.
+  bool MarkMesh(const float* vertices);
+  // Marks every tile meeting `rect` (the fallback when MarkMesh fails).
+  void MarkRect(const PixelRect& rect);
+
+  bool Covered(int tile_x, int tile_y) const {
+    return marked_[static_cast<size_t>(tile_y) * tiles_x_ + tile_x] != 0;
+  }
+  // Pixels of the marked tiles, clipped to the image; empty when none is marked.
+  const PixelRect& bounds() const { return bounds_; }
+  int num_patches() const { return static_cast<int>(patch_starts_.size()) - 1; }
+
+ private:
+  void Clear();
+  void MarkTiles(int tx0, int ty0, int tx1, int ty1);  // inclusive tile range
+
+  CameraIntrinsics intrinsics_;
+  int tile_width_shift_, tile_height_shift_;
+  int tiles_x_, tiles_y_;
+  std::vector<std::uint8_t> marked_;  // one byte per tile
+  // Patch p uses the vertices patch_vertices_[patch_starts_[p] .. patch_starts_[p+1]).
+  std::vector<int> patch_starts_;
+  std::vector<unsigned> patch_vertices_;
+  int num_vertices_;
+  // Per vertex (u - margin, v - margin, -(u + margin), -(v + margin)) of its
+  // projection, so one SSE min over a patch's vertices gives its box. Reused.
+  std::vector<float> projected_;
+  int marked_x0_ = 0, marked_y0_ = 0, marked_x1_ = -1, marked_y1_ = -1;  // inclusive tiles
+  PixelRect bounds_;
+};
+
 // Throws std::invalid_argument naming primitive `index` and the problem when its
 // parameters are non-finite or degenerate (zero normal, radius <= 0, rotation not
 // orthonormal, ...).
@@ -51,6 +104,11 @@ class PreparedPrimitive {
   // Ray parameter of the first surface point with t > 0 along `direction` from the
   // camera centre, or +infinity. A camera inside a closed shape sees its inside.
   double Intersect(const Eigen::Vector3d& direction) const;
+  // Intersect for the rays (ray_x[i], ray_y, 1), i < count, of one image row: where
+  // the hit is strictly nearer than nearest[i], stores it there and sets
+  // which[i] = id. Planes take a tight loop; this is where a background costs.
+  void IntersectSpan(const double* ray_x, double ray_y, int count, int id, double* nearest,
+                     int* which) const;
   // Unit surface normal at the hit `point` (= t * direction), turned to face the
   // camera.
   Eigen::Vector3d Normal(const Eigen::Vector3d& point, const Eigen::Vector3d& direction) const;
@@ -71,6 +129,47 @@ class PreparedPrimitive {
   // kCapsule: unit axis from center to end and segment length (0: a sphere).
   Eigen::Vector3d axis_ = Eigen::Vector3d::UnitZ();
   double length_ = 0.0;
+};
+
+// Embree traverses much slower on denormals, so every tracing thread flushes them
+// (FTZ and DAZ). This sets the calling thread's mode for one scope, then restores it.
+class ScopedFlushDenormals {
+ public:
+  ScopedFlushDenormals();
+  ~ScopedFlushDenormals();
+  ScopedFlushDenormals(const ScopedFlushDenormals&) = delete;
+  ScopedFlushDenormals& operator=(const ScopedFlushDenormals&) = delete;
+
+ private:
+  unsigned saved_csr_;
+};
+
+// Persistent render threads, started once. Run() calls job(k) for every k in
+// [0, size), job(0) on the calling thread, and returns when all have finished; the
+// first exception a job threw is rethrown by Run(). The worker threads flush
+// denormals for their whole life.
+class RenderThreadPool {
+ public:
+  RenderThreadPool(int size, std::function<void(int)> job);
+  ~RenderThreadPool();
+  RenderThreadPool(const RenderThreadPool&) = delete;
+  RenderThreadPool& operator=(const RenderThreadPool&) = delete;
+
+  void Run();
+
+ private:
+  void WorkerLoop(int worker);
+  void Stop();
+
+  std::function<void(int)> job_;
+  std::vector<std::thread> threads_;
+  std::mutex mutex_;
+  std::condition_variable start_;
+  std::condition_variable done_;
+  std::uint64_t generation_ = 0;  // bumped by every Run
+  int running_ = 0;               // workers still busy with this generation
+  bool stopping_ = false;
+  std::exception_ptr worker_error_;
 };
 
 }  // namespace handloop::sim::internal

@@ -33,10 +33,18 @@ struct TestMesh {
 // key, so the mesh is watertight. 20 frequency^2 triangles, wound outward.
 TestMesh Icosphere(int frequency, double radius, const Eigen::Vector3d& center) {
   const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
-  const std::array<Eigen::Vector3d, 12> corners = {
-      Eigen::Vector3d(-1, phi, 0), {1, phi, 0},   {-1, -phi, 0}, {1, -phi, 0},
-      {0, -1, phi},                {0, 1, phi},   {0, -1, -phi}, {0, 1, -phi},
-      {phi, 0, -1},                {phi, 0, 1},   {-phi, 0, -1}, {-phi, 0, 1}};
+  const std::array<Eigen::Vector3d, 12> corners = {Eigen::Vector3d(-1, phi, 0),
+                                                   {1, phi, 0},
+                                                   {-1, -phi, 0},
+                                                   {1, -phi, 0},
+                                                   {0, -1, phi},
+                                                   {0, 1, phi},
+                                                   {0, -1, -phi},
+                                                   {0, 1, -phi},
+                                                   {phi, 0, -1},
+                                                   {phi, 0, 1},
+                                                   {-phi, 0, -1},
+                                                   {-phi, 0, 1}};
   const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                             {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                             {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -78,9 +86,8 @@ TestMesh Icosphere(int frequency, double radius, const Eigen::Vector3d& center) 
 
 // A rectangle 2 half_width x 2 half_height in the plane through `center` with normal
 // `normal`, as two triangles. Returns the in-plane axes through `axis_u`, `axis_v`.
-TestMesh PlaneQuad(const Eigen::Vector3d& center, const Eigen::Vector3d& normal,
-                   double half_width, double half_height, Eigen::Vector3d* axis_u,
-                   Eigen::Vector3d* axis_v) {
+TestMesh PlaneQuad(const Eigen::Vector3d& center, const Eigen::Vector3d& normal, double half_width,
+                   double half_height, Eigen::Vector3d* axis_u, Eigen::Vector3d* axis_v) {
   const Eigen::Vector3d n = normal.normalized();
   *axis_u = n.cross(Eigen::Vector3d::UnitY()).normalized();
   *axis_v = n.cross(*axis_u);
@@ -113,8 +120,8 @@ constexpr RenderOutputs kAllOutputs{true, true, true, true};
 // Ray parameter (= z) of the first hit of the ray along `direction` with a sphere,
 // by the geometric construction (not the renderer's quadratic); +inf on a miss.
 // `gap` receives radius^2 minus the squared distance of the centre from the ray.
-double SphereDepth(const Eigen::Vector3d& direction, const Eigen::Vector3d& center,
-                   double radius, double* gap = nullptr) {
+double SphereDepth(const Eigen::Vector3d& direction, const Eigen::Vector3d& center, double radius,
+                   double* gap = nullptr) {
   const Eigen::Vector3d unit = direction.normalized();
   const double along = unit.dot(center);
   const double off_axis2 = center.squaredNorm() - along * along;
@@ -188,9 +195,7 @@ void ExpectTiltedQuadRendered(const CameraIntrinsics& intrinsics) {
   EXPECT_EQ(renderer->stats().hand_hits, cv::countNonZero(frame.depth_mm));
 }
 
-TEST(Render, TiltedPlanarMeshMatchesRayPlaneDepth) {
-  ExpectTiltedQuadRendered(CameraIntrinsics{});
-}
+TEST(Render, TiltedPlanarMeshMatchesRayPlaneDepth) { ExpectTiltedQuadRendered(CameraIntrinsics{}); }
 
 TEST(Render, CustomIntrinsicsAreHonoured) {
   CameraIntrinsics intrinsics;
@@ -212,7 +217,8 @@ TEST(Render, CustomIntrinsicsAreHonoured) {
   RenderedFrame frame;
   renderer.Render(RenderOutputs{}, &frame);
   const Eigen::Vector2d pixel = intrinsics.Project(center);
-  const int u = static_cast<int>(std::lround(pixel.x())), v = static_cast<int>(std::lround(pixel.y()));
+  const int u = static_cast<int>(std::lround(pixel.x())),
+            v = static_cast<int>(std::lround(pixel.y()));
   EXPECT_NEAR(frame.depth_mm.at<float>(v, u),
               SphereDepth(intrinsics.RayDirection(u, v), center, 40.0), kDepthTolerance);
   const int radius_pixels = static_cast<int>(40.0 * intrinsics.fx / 500.0);
@@ -237,7 +243,8 @@ TEST(Render, PlanePrimitiveMatchesRayPlaneDepth) {
                   kDepthTolerance);
     }
   }
-  EXPECT_EQ(cv::countNonZero(frame.object_ids == kObjectBackground), intrinsics.width * intrinsics.height);
+  EXPECT_EQ(cv::countNonZero(frame.object_ids == kObjectBackground),
+            intrinsics.width * intrinsics.height);
   EXPECT_EQ(cv::countNonZero(frame.labels), 0);
   EXPECT_EQ(renderer.stats().rays_cast, 0);  // primitives are not ray cast
   EXPECT_EQ(renderer.stats().primitive_hits, intrinsics.width * intrinsics.height);
@@ -379,8 +386,8 @@ TEST(Render, BoxAndCapsuleMatchClosedFormsAndNearerWins) {
   // Mesh against primitives: a quad at z = 450 covering the centre is nearer than
   // the box but behind the ball; a background plane at 800 fills the rest.
   Eigen::Vector3d axis_u, axis_v;
-  const TestMesh quad = PlaneQuad({0.0, 0.0, 450.0}, Eigen::Vector3d::UnitZ(), 30.0, 30.0,
-                                  &axis_u, &axis_v);
+  const TestMesh quad =
+      PlaneQuad({0.0, 0.0, 450.0}, Eigen::Vector3d::UnitZ(), 30.0, 30.0, &axis_u, &axis_v);
   auto with_mesh = MakeRenderer(intrinsics, quad);
   Primitive background;
   background.type = Primitive::Type::kPlane;
@@ -484,7 +491,8 @@ TEST(Render, LabelsFollowTheDominantVertex) {
   const int ball_u = static_cast<int>(ball_pixel.x()), ball_v = static_cast<int>(ball_pixel.y());
   EXPECT_GT(frame.depth_mm.at<float>(ball_v, ball_u), 0.f);
   EXPECT_EQ(frame.labels.at<std::uint8_t>(ball_v, ball_u), 0);
-  EXPECT_EQ(single->stats().primitive_hits, cv::countNonZero(frame.depth_mm) - single->stats().hand_hits);
+  EXPECT_EQ(single->stats().primitive_hits,
+            cv::countNonZero(frame.depth_mm) - single->stats().hand_hits);
 }
 
 TEST(Render, NormalsAndIncidenceOfATiltedPlane) {
@@ -574,8 +582,8 @@ TEST(Render, RefitEqualsAFreshBuildAndUncommittedWritesThrow) {
   refitted->CommitVertices();
   EXPECT_NO_THROW(refitted->Render(kAllOutputs, &after_refit));
 
-  DepthRenderer never_committed(intrinsics, mesh.triangles,
-                                static_cast<int>(mesh.vertices.size()), mesh.labels);
+  DepthRenderer never_committed(intrinsics, mesh.triangles, static_cast<int>(mesh.vertices.size()),
+                                mesh.labels);
   EXPECT_THROW(never_committed.Render(kAllOutputs, &after_refit), std::logic_error);
 }
 
@@ -590,7 +598,8 @@ TEST(Render, BitwiseDeterministicAcrossRunsAndThreadCounts) {
   const Eigen::Vector3d center(10.0, 5.0, 420.0);
   TestMesh mesh = Icosphere(20, 60.0, center);
   for (const Eigen::Vector3d& p : mesh.vertices) {
-    mesh.labels.push_back(static_cast<std::uint8_t>(1 + (p.x() > center.x()) + 2 * (p.y() > center.y())));
+    mesh.labels.push_back(
+        static_cast<std::uint8_t>(1 + (p.x() > center.x()) + 2 * (p.y() > center.y())));
   }
   const std::vector<Eigen::Vector3d> moved = Deformed(mesh, center);
   std::vector<Primitive> primitives(4);
@@ -736,8 +745,86 @@ TEST(RenderPrimitives, ProjectedBoundsHandleTheCameraPlane) {
   EXPECT_EQ(straddling.y1 - straddling.y0, intrinsics.height);
   EXPECT_TRUE(ProjectedBounds(intrinsics, {-10.0, -10.0, -50.0}, {10.0, 10.0, -1.0}).Empty());
   EXPECT_TRUE(ProjectedBounds(intrinsics, {1.0, 0.0, 10.0}, {0.0, 1.0, 20.0}).Empty());
-  EXPECT_TRUE(
-      ProjectedBounds(intrinsics, {5000.0, -10.0, 100.0}, {5100.0, 10.0, 110.0}).Empty());
+  EXPECT_TRUE(ProjectedBounds(intrinsics, {5000.0, -10.0, 100.0}, {5100.0, 10.0, 110.0}).Empty());
+}
+
+TEST(Render, MeshCrossingTheCameraPlaneStillRendersItsVisiblePart) {
+  // A floor y = 100 from z = -100 (behind the camera) to z = 900: its projection is
+  // unbounded, so the renderer must fall back to tracing the whole image.
+  const CameraIntrinsics intrinsics;
+  TestMesh floor;
+  floor.vertices = {{-300.0, 100.0, -100.0},
+                    {300.0, 100.0, -100.0},
+                    {300.0, 100.0, 900.0},
+                    {-300.0, 100.0, 900.0}};
+  floor.triangles = {{0, 1, 2}, {0, 2, 3}};
+  auto renderer = MakeRenderer(intrinsics, floor);
+  RenderedFrame frame;
+  renderer->Render(RenderOutputs{}, &frame);
+  int hits = 0;
+  for (int v = 0; v < intrinsics.height; ++v) {
+    for (int u = 0; u < intrinsics.width; ++u) {
+      const Eigen::Vector3d direction = intrinsics.RayDirection(u, v);
+      const float depth = frame.depth_mm.at<float>(v, u);
+      const double z = direction.y() > 0.0 ? 100.0 / direction.y() : kInfinity;
+      if (z < 899.0 && std::abs(z * direction.x()) < 299.0) {
+        ++hits;
+        ASSERT_NEAR(depth, z, kDepthTolerance) << "pixel " << u << "," << v;
+      } else if (z > 901.0 || std::abs(z * direction.x()) > 301.0) {
+        ASSERT_EQ(depth, 0.f) << "pixel " << u << "," << v;
+      }
+    }
+  }
+  EXPECT_GT(hits, 10000);
+}
+
+TEST(RenderPrimitives, TileCoverageHoldsTheSilhouetteAndLittleMore) {
+  const CameraIntrinsics intrinsics;
+  const Eigen::Vector3d center(-40.0, 25.0, 400.0);
+  const double radius = 50.0;
+  const TestMesh mesh = Icosphere(12, radius, center);
+  std::vector<unsigned> indices;
+  for (const Eigen::Vector3i& t : mesh.triangles) {
+    for (int k = 0; k < 3; ++k) indices.push_back(static_cast<unsigned>(t[k]));
+  }
+  std::vector<float> xyz;
+  for (const Eigen::Vector3d& p : mesh.vertices) {
+    for (int k = 0; k < 3; ++k) xyz.push_back(static_cast<float>(p[k]));
+  }
+  internal::TileCoverage coverage(intrinsics, 4, 2, indices,
+                                  static_cast<int>(mesh.vertices.size()));
+  EXPECT_LT(coverage.num_patches(), static_cast<int>(mesh.triangles.size()) / 8);
+  ASSERT_TRUE(coverage.MarkMesh(xyz.data()));
+  int silhouette_tiles = 0, covered_tiles = 0;
+  for (int ty = 0; ty < intrinsics.height / 2; ++ty) {
+    for (int tx = 0; tx < intrinsics.width / 4; ++tx) {
+      bool in_silhouette = false;
+      for (int v = 2 * ty; v < 2 * ty + 2; ++v) {
+        for (int u = 4 * tx; u < 4 * tx + 4; ++u) {
+          in_silhouette |= SphereDepth(intrinsics.RayDirection(u, v), center, radius) < kInfinity;
+        }
+      }
+      silhouette_tiles += in_silhouette;
+      covered_tiles += coverage.Covered(tx, ty);
+      // The mesh covers the ball of radius - 1 mm (its chord error is ~0.1 mm), so a
+      // tile whose centre ray meets that ball holds hit pixels and must be covered.
+      const Eigen::Vector3d tile_centre = intrinsics.RayDirection(4 * tx + 1.5, 2 * ty + 0.5);
+      if (SphereDepth(tile_centre, center, radius - 1.0) < kInfinity) {
+        EXPECT_TRUE(coverage.Covered(tx, ty)) << tx << "," << ty;
+      }
+    }
+  }
+  ASSERT_GT(silhouette_tiles, 100);
+  // Patches over-cover by about a patch along the silhouette only.
+  EXPECT_LT(covered_tiles, 1.5 * silhouette_tiles);
+  const internal::PixelRect& bounds = coverage.bounds();
+  EXPECT_FALSE(bounds.Empty());
+  EXPECT_EQ(bounds.x0 % 4, 0);
+  EXPECT_EQ(bounds.y0 % 2, 0);
+
+  // A vertex at the camera plane cannot be projected: the caller must fall back.
+  xyz[2] = 0.f;
+  EXPECT_FALSE(coverage.MarkMesh(xyz.data()));
 }
 
 TEST(RenderPrimitives, CameraInsideAShapeSeesItsInside) {

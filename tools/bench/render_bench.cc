@@ -1,8 +1,11 @@
 // Depth renderer benchmarks on a deforming ~10k-triangle sphere at hand distance.
 //
-// BM_RenderRefitSphere stands in for the full per-frame pipeline (vertex write as a
-// stand-in for skinning, BVH refit, depth + labels) until BM_RenderClean renders the
-// real hand. The fps counter is frames per wall-clock second.
+// BM_RenderRefitSphere is the per-frame pipeline on a mesh with a known, convex
+// silhouette (a vertex write stands in for skinning, then BVH refit, depth + labels):
+// the renderer alone, independent of the hand generator. BM_RenderClean
+// (render_clean_bench.cc) is the same pipeline on the real hand. BM_CommitSphereVertices
+// and BM_RenderSphereNoRefit split the 320x240 figure. fps = frames per wall-clock
+// second; rays_per_second counts rays cast per wall-clock second of the whole frame.
 #include <benchmark/benchmark.h>
 
 #include <Eigen/Core>
@@ -11,6 +14,7 @@
 #include <cmath>
 #include <cstdint>
 #include <map>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -33,10 +37,18 @@ struct UnitIcosphere {
 // vertices are found by their exact barycentric key, so the mesh is watertight.
 UnitIcosphere MakeUnitIcosphere(int frequency) {
   const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
-  const std::array<Eigen::Vector3d, 12> corners = {
-      Eigen::Vector3d(-1, phi, 0), {1, phi, 0},   {-1, -phi, 0}, {1, -phi, 0},
-      {0, -1, phi},                {0, 1, phi},   {0, -1, -phi}, {0, 1, -phi},
-      {phi, 0, -1},                {phi, 0, 1},   {-phi, 0, -1}, {-phi, 0, 1}};
+  const std::array<Eigen::Vector3d, 12> corners = {Eigen::Vector3d(-1, phi, 0),
+                                                   {1, phi, 0},
+                                                   {-1, -phi, 0},
+                                                   {1, -phi, 0},
+                                                   {0, -1, phi},
+                                                   {0, 1, phi},
+                                                   {0, -1, -phi},
+                                                   {0, 1, -phi},
+                                                   {phi, 0, -1},
+                                                   {phi, 0, 1},
+                                                   {-phi, 0, -1},
+                                                   {-phi, 0, 1}};
   const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                             {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                             {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -99,7 +111,8 @@ CameraIntrinsics Intrinsics(int width, int height) {
 std::vector<std::uint8_t> BandLabels(const UnitIcosphere& sphere) {
   std::vector<std::uint8_t> labels;
   for (const Eigen::Vector3d& d : sphere.directions) {
-    labels.push_back(static_cast<std::uint8_t>(1 + std::min(4, static_cast<int>((d.y() + 1.0) * 2.5))));
+    labels.push_back(
+        static_cast<std::uint8_t>(1 + std::min(4, static_cast<int>((d.y() + 1.0) * 2.5))));
   }
   return labels;
 }
@@ -107,8 +120,8 @@ std::vector<std::uint8_t> BandLabels(const UnitIcosphere& sphere) {
 // Frame `frame` of a wobbling, drifting sphere: a cheap stand-in for skinning.
 void WriteSphereFrame(const UnitIcosphere& sphere, std::int64_t frame, float* vertices) {
   const double phase = 0.05 * static_cast<double>(frame);
-  const Eigen::Vector3d center =
-      kSphereCenter + Eigen::Vector3d(10.0 * std::sin(0.7 * phase), 5.0 * std::cos(0.3 * phase), 0.0);
+  const Eigen::Vector3d center = kSphereCenter + Eigen::Vector3d(10.0 * std::sin(0.7 * phase),
+                                                                 5.0 * std::cos(0.3 * phase), 0.0);
   const double wobble = 3.0 * std::sin(phase);
   for (size_t i = 0; i < sphere.directions.size(); ++i) {
     const Eigen::Vector3d& d = sphere.directions[i];
@@ -121,8 +134,8 @@ void WriteSphereFrame(const UnitIcosphere& sphere, std::int64_t frame, float* ve
 
 enum class Stage { kFull, kCommitOnly, kRenderOnly };
 
-void RunSphereBenchmark(benchmark::State& state, int width, int height, int threads,
-                        Stage stage, bool background_plane) {
+void RunSphereBenchmark(benchmark::State& state, int width, int height, int threads, Stage stage,
+                        bool background_plane) {
   const UnitIcosphere& sphere = BenchSphere();
   DepthRenderer renderer(Intrinsics(width, height), sphere.triangles,
                          static_cast<int>(sphere.directions.size()), BandLabels(sphere), threads);
@@ -171,7 +184,9 @@ void BM_RenderRefitSphere(benchmark::State& state, int width, int height, int th
 void BM_RenderRefitSphereOnPlane(benchmark::State& state, int width, int height) {
   RunSphereBenchmark(state, width, height, 1, Stage::kFull, true);
 }
-// The two halves of BM_RenderRefitSphere/320x240.
+// The two halves of BM_RenderRefitSphere/320x240. They add up to less than the
+// whole: Embree's refit rewrites the BVH leaves, so the trace right after a refit
+// misses cache, while BM_RenderSphereNoRefit keeps tracing a warm, unchanged BVH.
 void BM_CommitSphereVertices(benchmark::State& state) {
   RunSphereBenchmark(state, 320, 240, 1, Stage::kCommitOnly, false);
 }
@@ -180,21 +195,24 @@ void BM_RenderSphereNoRefit(benchmark::State& state) {
 }
 
 // Real time: with render threads > 1 the calling thread's CPU time undercounts.
-BENCHMARK_CAPTURE(BM_RenderRefitSphere, 320x240, 320, 240, 1)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_RenderRefitSphere, 640x480, 640, 480, 1)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_RenderRefitSphere, 320x240/render_threads:2, 320, 240, 2)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_RenderRefitSphere, 640x480/render_threads:2, 640, 480, 2)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseRealTime();
-BENCHMARK_CAPTURE(BM_RenderRefitSphereOnPlane, 320x240, 320, 240)
-    ->Unit(benchmark::kMicrosecond)
-    ->UseRealTime();
+// Names are spelled out (a macro argument would be reformatted with spaces).
+const bool kRegistered = [] {
+  for (const auto& [width, height] : {std::pair{320, 240}, std::pair{640, 480}}) {
+    const std::string size = std::to_string(width) + "x" + std::to_string(height);
+    for (const int threads : {1, 2}) {
+      const std::string name =
+          "BM_RenderRefitSphere/" + size + (threads == 2 ? "/render_threads:2" : "");
+      benchmark::RegisterBenchmark(name.c_str(), BM_RenderRefitSphere, width, height, threads)
+          ->Unit(benchmark::kMicrosecond)
+          ->UseRealTime();
+    }
+  }
+  benchmark::RegisterBenchmark("BM_RenderRefitSphereOnPlane/320x240", BM_RenderRefitSphereOnPlane,
+                               320, 240)
+      ->Unit(benchmark::kMicrosecond)
+      ->UseRealTime();
+  return true;
+}();
 BENCHMARK(BM_CommitSphereVertices)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_RenderSphereNoRefit)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
