@@ -1,5 +1,7 @@
 # handloop::sim: the simulated world (rig, skinning, mesh generation, renderer).
-file(GLOB sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc)
+# Public headers sit in sim/; sim/internal/ holds the implementation's own units.
+file(GLOB sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/internal/*.cc)
 file(GLOB sim_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 
 add_library(handloop_sim ${sim_sources})

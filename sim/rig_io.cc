@@ -14,7 +14,7 @@
 #include <set>
 
 #include "sim/input_error.h"
-#include "sim/joint_names.h"
+#include "sim/internal/joint_names.h"
 
 namespace handloop::sim {
 namespace {

@@ -1,7 +1,8 @@
 include(GoogleTest)
 
 # One test program per module; every test carries the CTest label `unit`.
-file(GLOB sim_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*_test.cc)
+file(GLOB sim_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/sim/internal/*_test.cc)
 list(APPEND sim_test_sources ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_hands.cc)
 add_executable(sim_test ${sim_test_sources})
 target_include_directories(sim_test PRIVATE ${PROJECT_SOURCE_DIR})

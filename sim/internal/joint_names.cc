@@ -1,4 +1,4 @@
-#include "sim/joint_names.h"
+#include "sim/internal/joint_names.h"
 
 #include <algorithm>
 #include <cctype>

@@ -1,6 +1,6 @@
 // Maps bone names of outside rigs to our joints (internal to the rig loader).
-#ifndef HANDLOOP_SIM_JOINT_NAMES_H_
-#define HANDLOOP_SIM_JOINT_NAMES_H_
+#ifndef HANDLOOP_SIM_INTERNAL_JOINT_NAMES_H_
+#define HANDLOOP_SIM_INTERNAL_JOINT_NAMES_H_
 
 #include <map>
 #include <optional>
@@ -28,4 +28,4 @@ std::optional<int> BuiltInJointForBone(std::string_view bone_name);
 
 }  // namespace handloop::sim
 
-#endif  // HANDLOOP_SIM_JOINT_NAMES_H_
+#endif  // HANDLOOP_SIM_INTERNAL_JOINT_NAMES_H_
