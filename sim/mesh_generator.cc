@@ -1,8 +1,8 @@
 #include "sim/mesh_generator.h"
 
 #include <vtkCellArray.h>
-#include <vtkFlyingEdges3D.h>
 #include <vtkFloatArray.h>
+#include <vtkFlyingEdges3D.h>
 #include <vtkIdList.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
@@ -11,52 +11,68 @@
 #include <vtkPolyData.h>
 #include <vtkSMPTools.h>
 
+#include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
-#include <cstdint>
-#include <limits>
+#include <mutex>
 #include <stdexcept>
 #include <system_error>
+#include <type_traits>
+#include <utility>
 
 #include "sim/input_error.h"
-#include "sim/signed_distance_hand.h"
+#include "sim/internal/hand_skin_weights.h"
+#include "sim/internal/mesh_simplifier.h"
+#include "sim/internal/signed_distance_hand.h"
 
 namespace handloop::sim {
 namespace {
 
+using namespace internal;  // the generator's own units
+
+// A shape key reads and writes its field through one of the two accessors, the one
+// that matches the field's type.
 struct ShapeKey {
   std::string_view name;
   double min;
   double max;
   std::string_view meaning;
-  double& (*field)(HandShape&);
+  double& (*real_field)(HandShape&);
+  int& (*integer_field)(HandShape&);
 };
 
-// The ranges keep every shape a plausible hand that the isosurface resolves with an
-// acceptable triangle count; voxel_mm spans coarse previews to fine meshes.
-constexpr std::array<ShapeKey, 10> kShapeKeys = {{
+// The ranges keep every shape a hand and its mesh affordable to generate and render.
+constexpr std::array<ShapeKey, 11> kShapeKeys = {{
     {"length_mm", 120.0, 260.0, "wrist joint to middle fingertip surface",
-     [](HandShape& s) -> double& { return s.length_mm; }},
+     [](HandShape& s) -> double& { return s.length_mm; }, nullptr},
     {"palm_width_mm", 55.0, 120.0, "across the index and pinky knuckles, surface to surface",
-     [](HandShape& s) -> double& { return s.palm_width_mm; }},
+     [](HandShape& s) -> double& { return s.palm_width_mm; }, nullptr},
     {"finger_thickness", 0.6, 1.6, "scale of every finger and thumb radius",
-     [](HandShape& s) -> double& { return s.finger_thickness; }},
+     [](HandShape& s) -> double& { return s.finger_thickness; }, nullptr},
     {"thumb_length_ratio", 0.7, 1.3, "scale of the thumb's length",
-     [](HandShape& s) -> double& { return s.finger_length_ratio[kThumb]; }},
+     [](HandShape& s) -> double& { return s.finger_length_ratio[kThumb]; }, nullptr},
     {"index_length_ratio", 0.7, 1.3, "scale of the index finger's length",
-     [](HandShape& s) -> double& { return s.finger_length_ratio[kIndex]; }},
+     [](HandShape& s) -> double& { return s.finger_length_ratio[kIndex]; }, nullptr},
     {"middle_length_ratio", 0.7, 1.3, "scale of the middle finger's length",
-     [](HandShape& s) -> double& { return s.finger_length_ratio[kMiddle]; }},
+     [](HandShape& s) -> double& { return s.finger_length_ratio[kMiddle]; }, nullptr},
     {"ring_length_ratio", 0.7, 1.3, "scale of the ring finger's length",
-     [](HandShape& s) -> double& { return s.finger_length_ratio[kRing]; }},
+     [](HandShape& s) -> double& { return s.finger_length_ratio[kRing]; }, nullptr},
     {"pinky_length_ratio", 0.7, 1.3, "scale of the pinky's length",
-     [](HandShape& s) -> double& { return s.finger_length_ratio[kPinky]; }},
+     [](HandShape& s) -> double& { return s.finger_length_ratio[kPinky]; }, nullptr},
     {"forearm_length_mm", 20.0, 150.0, "forearm stub beyond the wrist joint",
-     [](HandShape& s) -> double& { return s.forearm_length_mm; }},
-    {"voxel_mm", 0.8, 4.0, "isosurface grid spacing; smaller gives more triangles",
-     [](HandShape& s) -> double& { return s.voxel_mm; }},
+     [](HandShape& s) -> double& { return s.forearm_length_mm; }, nullptr},
+    {"voxel_mm", 0.8, 4.0, "isosurface grid spacing: accuracy and generation time",
+     [](HandShape& s) -> double& { return s.voxel_mm; }, nullptr},
+    {"triangles", 5000.0, 30000.0, "triangle count of the mesh (integer)", nullptr,
+     [](HandShape& s) -> int& { return s.triangles; }},
 }};
+
+// Takes a copy, since the accessors give mutable references.
+double Value(const ShapeKey& key, HandShape shape) {
+  return key.real_field ? key.real_field(shape) : key.integer_field(shape);
+}
 
 std::string FormatNumber(double value) {
   char buffer[32];
@@ -70,9 +86,8 @@ std::string OutsideRangeMessage(const ShapeKey& key, std::string_view value) {
 }
 
 void ValidateShape(const HandShape& shape) {
-  HandShape copy = shape;  // the key table reads through mutable references
   for (const ShapeKey& key : kShapeKeys) {
-    const double value = key.field(copy);
+    const double value = Value(key, shape);
     // Written so that NaN fails too.
     if (!(value >= key.min && value <= key.max)) {
       throw InputError(OutsideRangeMessage(key, FormatNumber(value)));
@@ -80,18 +95,105 @@ void ValidateShape(const HandShape& shape) {
   }
 }
 
+// Parses all of text as a T, or throws InputError naming the key.
+template <typename T>
+T ParseNumber(const ShapeKey& key, std::string_view text) {
+  T number{};
+  const char* end = text.data() + text.size();
+  const auto [parsed_end, error] = std::from_chars(text.data(), end, number);
+  if (error == std::errc::result_out_of_range) throw InputError(OutsideRangeMessage(key, text));
+  if (error != std::errc() || parsed_end != end) {
+    throw InputError("shape key '" + std::string(key.name) + "': value '" + std::string(text) +
+                     (std::is_integral_v<T> ? "' is not an integer" : "' is not a number"));
+  }
+  if (!(number >= key.min && number <= key.max)) throw InputError(OutsideRangeMessage(key, text));
+  return number;
+}
+
 // ---------------------------------------------------------------------------------
 // Isosurface.
 
-struct Surface {
-  std::vector<Eigen::Vector3f> vertices;
-  std::vector<Eigen::Vector3i> triangles;
-};
+// The grid spacing never exceeds this fraction of the thinnest finger radius, so a
+// coarse voxel_mm cannot cut off a thin fingertip.
+constexpr double kMaxVoxelPerRadius = 0.5;
 
-Surface ExtractSurface(const SignedDistanceHand& hand, double voxel) {
+// A grid refined for a triangle count aims this much above it, so the simplifier has
+// some choice.
+constexpr double kRefinedTriangleMargin = 1.25;
+
+// Samples the field on the grid, x fastest. Far from the surface only the sign matters
+// to the contour, so a block whose centre is farther from the surface than the block
+// reaches takes the centre's value for all its samples: one evaluation, not 64.
+void SampleField(const SignedDistanceHand& hand, const Eigen::Vector3d& origin, double voxel,
+                 const Eigen::Array3i& dimensions, float* samples) {
+  constexpr int kBlock = 4;
+  // The field is close to a distance but may overstate it (the tapered palm, the
+  // approximate ellipse: by up to about 1.4 times deep inside a wide forearm), hence
+  // the safety factor; signed_distance_hand_test checks it.
+  constexpr double kLipschitzSafety = 1.5;
+  const double block_reach = kLipschitzSafety * 0.5 * std::sqrt(3.0) * kBlock * voxel;
+  // A sample exactly on the surface would put several contour points on one grid
+  // point and leave zero-area triangles; moving it off by a hundredth of a voxel
+  // shifts the surface by no more than that.
+  const float keep_off_surface = static_cast<float>(0.01 * voxel);
+  for (int block_z = 0; block_z < dimensions.z(); block_z += kBlock) {
+    for (int block_y = 0; block_y < dimensions.y(); block_y += kBlock) {
+      for (int block_x = 0; block_x < dimensions.x(); block_x += kBlock) {
+        const Eigen::Array3i first(block_x, block_y, block_z);
+        const Eigen::Array3i end = (first + kBlock).min(dimensions);
+        const Eigen::Vector3d centre =
+            origin + voxel * 0.5 * (first + end - 1).cast<double>().matrix();
+        const double centre_distance = hand.Distance(centre);
+        const bool far = std::abs(centre_distance) > block_reach;
+        for (int k = first.z(); k < end.z(); ++k) {
+          for (int j = first.y(); j < end.y(); ++j) {
+            for (int i = first.x(); i < end.x(); ++i) {
+              float distance = static_cast<float>(centre_distance);
+              if (!far) {
+                distance =
+                    static_cast<float>(hand.Distance(origin + voxel * Eigen::Vector3d(i, j, k)));
+                if (std::abs(distance) < keep_off_surface) {
+                  distance = distance < 0.f ? -keep_off_surface : keep_off_surface;
+                }
+              }
+              samples[i + dimensions.x() * (j + static_cast<size_t>(dimensions.y()) * k)] =
+                  distance;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+TriangleMesh ToTriangleMesh(vtkPolyData* mesh) {
+  TriangleMesh surface;
+  surface.vertices.resize(static_cast<size_t>(mesh->GetNumberOfPoints()));
+  for (vtkIdType i = 0; i < mesh->GetNumberOfPoints(); ++i) {
+    double point[3];
+    mesh->GetPoint(i, point);
+    surface.vertices[i] = Eigen::Vector3d(point[0], point[1], point[2]).cast<float>();
+  }
+  vtkCellArray* polygons = mesh->GetPolys();
+  vtkNew<vtkIdList> corners;
+  surface.triangles.reserve(static_cast<size_t>(polygons->GetNumberOfCells()));
+  for (vtkIdType cell = 0; cell < polygons->GetNumberOfCells(); ++cell) {
+    polygons->GetCellAtId(cell, corners);
+    if (corners->GetNumberOfIds() != 3) {
+      throw std::logic_error("hand surface has a polygon that is not a triangle");
+    }
+    surface.triangles.emplace_back(static_cast<int>(corners->GetId(0)),
+                                   static_cast<int>(corners->GetId(1)),
+                                   static_cast<int>(corners->GetId(2)));
+  }
+  return surface;
+}
+
+// The zero isosurface of the field on a grid of the given spacing.
+TriangleMesh Isosurface(const SignedDistanceHand& hand, double voxel) {
   // Two empty voxels around the surface keep the grid boundary outside it, so the
   // isosurface closes.
-  Eigen::AlignedBox3d bounds = hand.Bounds();
+  const Eigen::AlignedBox3d bounds = hand.Bounds();
   const Eigen::Vector3d origin = bounds.min().array() - 2.0 * voxel;
   const Eigen::Array3i dimensions =
       ((bounds.max() - origin).array() / voxel).ceil().cast<int>() + 3;
@@ -99,23 +201,7 @@ Surface ExtractSurface(const SignedDistanceHand& hand, double voxel) {
   vtkNew<vtkFloatArray> samples;
   samples->SetName("signed_distance");
   samples->SetNumberOfTuples(static_cast<vtkIdType>(dimensions.prod()));
-  float* sample = samples->GetPointer(0);
-  // A sample exactly on the surface would put several contour points on one grid
-  // point and leave zero-area triangles; moving it off by a hundredth of a voxel
-  // shifts the surface by no more than that.
-  const float keep_off_surface = static_cast<float>(0.01 * voxel);
-  for (int k = 0; k < dimensions.z(); ++k) {
-    for (int j = 0; j < dimensions.y(); ++j) {
-      for (int i = 0; i < dimensions.x(); ++i) {
-        const Eigen::Vector3d point = origin + voxel * Eigen::Vector3d(i, j, k);
-        float distance = static_cast<float>(hand.Distance(point));
-        if (std::abs(distance) < keep_off_surface) {
-          distance = distance < 0.f ? -keep_off_surface : keep_off_surface;
-        }
-        *sample++ = distance;
-      }
-    }
-  }
+  SampleField(hand, origin, voxel, dimensions, samples->GetPointer(0));
 
   vtkNew<vtkImageData> grid;
   grid->SetDimensions(dimensions.x(), dimensions.y(), dimensions.z());
@@ -130,65 +216,36 @@ Surface ExtractSurface(const SignedDistanceHand& hand, double voxel) {
   contour->ComputeGradientsOff();
   contour->ComputeScalarsOff();
   contour->InterpolateAttributesOff();
-  // One sequential thread: the output order then cannot depend on scheduling. The
-  // scope restores VTK's global backend afterwards.
-  vtkSMPTools::LocalScope(vtkSMPTools::Config{1, "Sequential", false},
-                          [&contour] { contour->Update(); });
-
-  vtkPolyData* output = contour->GetOutput();
-  Surface surface;
-  surface.vertices.resize(static_cast<size_t>(output->GetNumberOfPoints()));
-  for (vtkIdType i = 0; i < output->GetNumberOfPoints(); ++i) {
-    double point[3];
-    output->GetPoint(i, point);
-    surface.vertices[i] = Eigen::Vector3d(point[0], point[1], point[2]).cast<float>();
+  // One sequential thread, so the output order cannot depend on scheduling. The scope
+  // switches VTK's process-wide backend and back, which is not thread-safe: hands
+  // generated on several threads take turns here.
+  static std::mutex vtk_backend_mutex;
+  {
+    const std::lock_guard<std::mutex> lock(vtk_backend_mutex);
+    vtkSMPTools::LocalScope(vtkSMPTools::Config{1, "Sequential", false},
+                            [&contour] { contour->Update(); });
   }
-  vtkCellArray* polygons = output->GetPolys();
-  vtkNew<vtkIdList> corners;
-  surface.triangles.reserve(static_cast<size_t>(polygons->GetNumberOfCells()));
-  for (vtkIdType cell = 0; cell < polygons->GetNumberOfCells(); ++cell) {
-    polygons->GetCellAtId(cell, corners);
-    if (corners->GetNumberOfIds() != 3) {
-      throw std::logic_error("flying edges returned a polygon that is not a triangle");
-    }
-    surface.triangles.emplace_back(static_cast<int>(corners->GetId(0)),
-                                   static_cast<int>(corners->GetId(1)),
-                                   static_cast<int>(corners->GetId(2)));
+  return ToTriangleMesh(contour->GetOutput());
+}
+
+// The isosurface on the grid of voxel_mm, or on a finer one where that loses a
+// fingertip or gives the simplifier no more than the triangles asked for.
+TriangleMesh HandIsosurface(const SignedDistanceHand& hand, const HandShape& shape) {
+  double voxel = std::min(shape.voxel_mm, kMaxVoxelPerRadius * hand.ThinnestRadius());
+  TriangleMesh surface = Isosurface(hand, voxel);
+  // Triangle counts go with the inverse square of the spacing, closely enough that one
+  // refinement almost always suffices.
+  for (int refinement = 0;
+       refinement < 3 && static_cast<int>(surface.triangles.size()) <= shape.triangles;
+       ++refinement) {
+    voxel *= std::sqrt(static_cast<double>(surface.triangles.size()) /
+                       (kRefinedTriangleMargin * shape.triangles));
+    surface = Isosurface(hand, voxel);
   }
   return surface;
 }
 
-// Every directed edge once and its reverse once: a closed, consistently oriented
-// 2-manifold. Flying edges on a padded grid without on-surface samples gives one; a
-// failure here is a bug in this file, not bad input.
-void CheckClosedManifold(const Surface& surface) {
-  std::vector<std::uint64_t> edges;
-  edges.reserve(3 * surface.triangles.size());
-  const auto key = [](int from, int to) {
-    return (static_cast<std::uint64_t>(from) << 32) | static_cast<std::uint32_t>(to);
-  };
-  for (const Eigen::Vector3i& triangle : surface.triangles) {
-    for (int corner = 0; corner < 3; ++corner) {
-      const int from = triangle[corner];
-      const int to = triangle[(corner + 1) % 3];
-      if (from == to) throw std::logic_error("hand mesh has a degenerate triangle");
-      edges.push_back(key(from, to));
-    }
-  }
-  std::sort(edges.begin(), edges.end());
-  if (std::adjacent_find(edges.begin(), edges.end()) != edges.end()) {
-    throw std::logic_error("hand mesh is not a consistently oriented 2-manifold");
-  }
-  for (const std::uint64_t edge : edges) {
-    const int from = static_cast<int>(edge >> 32);
-    const int to = static_cast<int>(edge & 0xffffffffu);
-    if (!std::binary_search(edges.begin(), edges.end(), key(to, from))) {
-      throw std::logic_error("hand mesh has a boundary edge");
-    }
-  }
-}
-
-double SignedVolume(const Surface& surface) {
+double SignedVolume(const TriangleMesh& surface) {
   double six_volumes = 0.0;
   for (const Eigen::Vector3i& triangle : surface.triangles) {
     const Eigen::Vector3d a = surface.vertices[triangle[0]].cast<double>();
@@ -198,127 +255,6 @@ double SignedVolume(const Surface& surface) {
   }
   return six_volumes / 6.0;
 }
-
-// ---------------------------------------------------------------------------------
-// Skin weights.
-
-double SmoothStep(double edge0, double edge1, double x) {
-  const double t = std::clamp((x - edge0) / (edge1 - edge0), 0.0, 1.0);
-  return t * t * (3.0 - 2.0 * t);
-}
-
-class SkinWeigher {
- public:
-  explicit SkinWeigher(const SignedDistanceHand& hand) : hand_(hand) {}
-
-  SkinInfluences Weigh(const Eigen::Vector3d& point) const {
-    std::array<double, SignedDistanceHand::kNumPrimitives> distances;
-    for (int i = 0; i < SignedDistanceHand::kNumPrimitives; ++i) {
-      distances[i] = hand_.PrimitiveDistance(i, point);
-    }
-    const int owner = static_cast<int>(
-        std::min_element(distances.begin(), distances.end()) - distances.begin());
-    const int finger = SignedDistanceHand::PrimitiveFinger(owner);
-
-    std::vector<std::pair<int, double>> weights;
-    if (finger < 0) {
-      // Palm or forearm: the body, bending at the wrist and following the nearest
-      // finger near its knuckle. One finger only, so fingers never pull on each other.
-      int nearest = 0;
-      for (int f = 1; f < kNumFingers; ++f) {
-        if (FirstDistance(distances, f) < FirstDistance(distances, nearest)) nearest = f;
-      }
-      AddBody(point, 1.0 - FingerShare(point, distances, nearest), &weights);
-      weights.emplace_back(FingerFirstJoint(nearest),
-                           FingerShare(point, distances, nearest));
-    } else {
-      // A finger bone blends with its parent near its start and its child near its end.
-      const int segment = JointChainIndex(SignedDistanceHand::PrimitiveBone(owner));
-      const int bone = SignedDistanceHand::PrimitiveBone(owner);
-      const double past_start =
-          segment == 0 ? FingerShare(point, distances, finger) : PastJoint(bone, point);
-      const double past_end = segment < 2 ? PastJoint(bone + 1, point) : 0.0;
-      if (segment == 0) {
-        AddBody(point, 1.0 - past_start, &weights);
-      } else {
-        weights.emplace_back(bone - 1, 1.0 - past_start);
-      }
-      weights.emplace_back(bone, past_start * (1.0 - past_end));
-      if (segment < 2) weights.emplace_back(bone + 1, past_start * past_end);
-    }
-    return ToInfluences(std::move(weights));
-  }
-
- private:
-  static double FirstDistance(
-      const std::array<double, SignedDistanceHand::kNumPrimitives>& distances, int finger) {
-    return distances[SignedDistanceHand::FingerPrimitive(finger, 0)];
-  }
-
-  // 0 on the parent's side of a joint, 1 on its own bone's side, smooth over a band of
-  // about the radius there.
-  double PastJoint(int joint, const Eigen::Vector3d& point) const {
-    const auto& joints = hand_.joints();
-    const Eigen::Vector3d direction = (joints[JointChild(joint)] - joints[joint]).normalized();
-    const double band = hand_.JointBlendBand(joint);
-    return SmoothStep(-band, band, (point - joints[joint]).dot(direction));
-  }
-
-  // How much a point near a finger's first joint follows that finger rather than the
-  // palm. In the web between two fingers, where both are about equally near, the skin
-  // stays with the palm, so weights stay continuous where the nearest finger changes.
-  double FingerShare(const Eigen::Vector3d& point,
-                     const std::array<double, SignedDistanceHand::kNumPrimitives>& distances,
-                     int finger) const {
-    const int first = FingerFirstJoint(finger);
-    double other = std::numeric_limits<double>::infinity();
-    for (int f = 0; f < kNumFingers; ++f) {
-      if (f != finger) other = std::min(other, FirstDistance(distances, f));
-    }
-    const double band = hand_.JointBlendBand(first);
-    const double separated = SmoothStep(0.0, 0.5 * band, other - FirstDistance(distances, finger));
-    // Only near the knuckle: further out the finger is the finger, however close another.
-    const auto& joints = hand_.joints();
-    const Eigen::Vector3d direction = (joints[first + 1] - joints[first]).normalized();
-    const double along = (point - joints[first]).dot(direction);
-    const double web = separated + (1.0 - separated) * SmoothStep(0.0, band, along);
-    return PastJoint(first, point) * web;
-  }
-
-  // Splits share between the palm and the forearm across the wrist.
-  void AddBody(const Eigen::Vector3d& point, double share,
-               std::vector<std::pair<int, double>>* weights) const {
-    const double palm = PastJoint(kWrist, point);
-    weights->emplace_back(kWrist, share * palm);
-    weights->emplace_back(kForearm, share * (1.0 - palm));
-  }
-
-  static SkinInfluences ToInfluences(std::vector<std::pair<int, double>> weights) {
-    // Influences below a thousandth are noise from the smooth steps' tails.
-    weights.erase(std::remove_if(weights.begin(), weights.end(),
-                                 [](const auto& w) { return w.second < 1e-3; }),
-                  weights.end());
-    std::sort(weights.begin(), weights.end(), [](const auto& a, const auto& b) {
-      return a.second != b.second ? a.second > b.second : a.first < b.first;
-    });
-    if (weights.size() > 4) throw std::logic_error("more than four skin influences");
-    double total = 0.0;
-    for (const auto& w : weights) total += w.second;
-    SkinInfluences influences;
-    float rest = 0.f;
-    for (size_t i = 1; i < weights.size(); ++i) {
-      influences.joints[i] = weights[i].first;
-      influences.weights[i] = static_cast<float>(weights[i].second / total);
-      rest += influences.weights[i];
-    }
-    // The dominant weight absorbs the rounding so the floats sum to 1.
-    influences.joints[0] = weights[0].first;
-    influences.weights[0] = 1.f - rest;
-    return influences;
-  }
-
-  const SignedDistanceHand& hand_;
-};
 
 }  // namespace
 
@@ -330,30 +266,21 @@ void SetShapeKey(std::string_view key, std::string_view value, HandShape* shape)
     for (const ShapeKey& k : kShapeKeys) valid += (valid.empty() ? "" : ", ") + std::string(k.name);
     throw InputError("unknown shape key '" + std::string(key) + "' (valid: " + valid + ")");
   }
-  double number = 0.0;
-  const char* end = value.data() + value.size();
-  const auto [parsed_end, error] = std::from_chars(value.data(), end, number);
-  if (error == std::errc::result_out_of_range) {
-    throw InputError(OutsideRangeMessage(*spec, value));
+  if (spec->real_field) {
+    spec->real_field(*shape) = ParseNumber<double>(*spec, value);
+  } else {
+    spec->integer_field(*shape) = ParseNumber<int>(*spec, value);
   }
-  if (error != std::errc() || parsed_end != end) {
-    throw InputError("shape key '" + std::string(key) + "': value '" + std::string(value) +
-                     "' is not a number");
-  }
-  if (!(number >= spec->min && number <= spec->max)) {
-    throw InputError(OutsideRangeMessage(*spec, value));
-  }
-  spec->field(*shape) = number;
 }
 
 std::string ShapeKeysHelp() {
-  HandShape defaults;
+  const HandShape defaults;
   std::string help;
   for (const ShapeKey& key : kShapeKeys) {
-    std::string line = std::string(key.name) + " [" + FormatNumber(key.min) + ", " +
-                       FormatNumber(key.max) + "]";
+    std::string line =
+        std::string(key.name) + " [" + FormatNumber(key.min) + ", " + FormatNumber(key.max) + "]";
     line.resize(std::max<size_t>(line.size() + 1, 34), ' ');
-    help += line + "default " + FormatNumber(key.field(defaults)) + ": " +
+    help += line + "default " + FormatNumber(Value(key, defaults)) + ": " +
             std::string(key.meaning) + "\n";
   }
   return help;
@@ -362,18 +289,18 @@ std::string ShapeKeysHelp() {
 HandMesh GenerateHandMesh(const HandShape& shape, Side side) {
   ValidateShape(shape);
   const SignedDistanceHand hand(shape);
-  Surface surface = ExtractSurface(hand, shape.voxel_mm);
-  CheckClosedManifold(surface);
+  // Flying edges on a padded grid without on-surface samples gives a closed manifold,
+  // which SimplifyMesh checks (a failure is a bug, not bad input) and keeps closed.
+  TriangleMesh surface = SimplifyMesh(HandIsosurface(hand, shape), shape.triangles);
   if (SignedVolume(surface) < 0.0) {
     for (Eigen::Vector3i& triangle : surface.triangles) std::swap(triangle[1], triangle[2]);
   }
 
   HandMesh mesh;
   mesh.joints = hand.joints();
-  const SkinWeigher weigher(hand);
   mesh.skin.reserve(surface.vertices.size());
   for (const Eigen::Vector3f& vertex : surface.vertices) {
-    mesh.skin.push_back(weigher.Weigh(vertex.cast<double>()));
+    mesh.skin.push_back(SkinInfluencesAt(hand, vertex.cast<double>()));
   }
   mesh.vertices = std::move(surface.vertices);
   mesh.triangles = std::move(surface.triangles);

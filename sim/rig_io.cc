@@ -19,6 +19,10 @@
 namespace handloop::sim {
 namespace {
 
+using internal::BuiltInJointForBone;
+using internal::kRigidToWrist;
+using internal::SideFromName;
+
 struct JointMapFile {
   std::map<std::string, int> joints;  // raw bone name -> joint or kRigidToWrist
   std::optional<Side> side;

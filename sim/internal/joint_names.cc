@@ -4,7 +4,7 @@
 #include <cctype>
 #include <vector>
 
-namespace handloop::sim {
+namespace handloop::sim::internal {
 namespace {
 
 bool StartsWith(std::string_view text, std::string_view prefix) {
@@ -107,4 +107,4 @@ std::optional<int> BuiltInJointForBone(std::string_view bone_name) {
   return std::nullopt;
 }
 
-}  // namespace handloop::sim
+}  // namespace handloop::sim::internal

@@ -9,7 +9,7 @@
 
 #include "sim/hand_skeleton.h"
 
-namespace handloop::sim {
+namespace handloop::sim::internal {
 
 // A bone rigidly attached to the wrist that is not one of our joints (the OpenXR palm
 // and finger metacarpal joints): its weights are given to the wrist.
@@ -26,6 +26,6 @@ std::optional<Side> SideFromName(std::string_view name);
 // or without a side prefix or suffix. nullopt if unknown.
 std::optional<int> BuiltInJointForBone(std::string_view bone_name);
 
-}  // namespace handloop::sim
+}  // namespace handloop::sim::internal
 
 #endif  // HANDLOOP_SIM_INTERNAL_JOINT_NAMES_H_

@@ -17,7 +17,9 @@
 #include <utility>
 #include <vector>
 
+#include "sim/internal/hand_skin_weights.h"
 #include "sim/input_error.h"
+#include "sim/internal/signed_distance_hand.h"
 
 namespace handloop::sim {
 namespace {
@@ -137,70 +139,95 @@ double FingerLength(const HandMesh& mesh, int finger) {
   return length;
 }
 
-TEST(MeshGenerator, IsAClosedConsistentlyOrientedManifoldWithOutwardWinding) {
+TEST(MeshGenerator, IsAClosedManifoldWithOutwardWindingAndNoDegenerateTriangles) {
+  // One piece, too: a finger cut off by a too coarse grid would be a second piece.
   for (const GeneratedHand& hand : Hands()) {
     EXPECT_EQ(NonManifoldEdges(hand.mesh), 0) << hand.name;
+    EXPECT_EQ(ConnectedComponents(hand.mesh), 1) << hand.name;
     EXPECT_GT(SignedVolume(hand.mesh), 0.0) << hand.name;
     std::vector<bool> used(hand.mesh.vertices.size(), false);
-    for (const Eigen::Vector3i& t : hand.mesh.triangles) {
-      for (int corner = 0; corner < 3; ++corner) used[t[corner]] = true;
-    }
-    EXPECT_EQ(std::count(used.begin(), used.end(), false), 0) << hand.name << ": unused vertices";
-  }
-}
-
-TEST(MeshGenerator, IsOnePiece) {
-  // A finger cut off by a too coarse grid would be a second piece.
-  for (const GeneratedHand& hand : Hands()) {
-    EXPECT_EQ(ConnectedComponents(hand.mesh), 1) << hand.name;
-  }
-}
-
-TEST(MeshGenerator, HasNoDegenerateTriangles) {
-  for (const GeneratedHand& hand : Hands()) {
     double smallest_area = std::numeric_limits<double>::infinity();
     for (const Eigen::Vector3i& t : hand.mesh.triangles) {
       ASSERT_TRUE(t[0] != t[1] && t[1] != t[2] && t[2] != t[0]) << hand.name;
+      for (int corner = 0; corner < 3; ++corner) used[t[corner]] = true;
       const Eigen::Vector3d a = Corner(hand.mesh, t, 0);
       smallest_area =
           std::min(smallest_area,
                    0.5 * (Corner(hand.mesh, t, 1) - a).cross(Corner(hand.mesh, t, 2) - a).norm());
     }
+    EXPECT_EQ(std::count(used.begin(), used.end(), false), 0) << hand.name << ": unused vertices";
     EXPECT_GT(smallest_area, 1e-6) << hand.name;
   }
 }
 
-TEST(MeshGenerator, TriangleCountSuitsTheRenderer) {
-  EXPECT_GE(DefaultRightHand().triangles.size(), 8000u);
-  EXPECT_LE(DefaultRightHand().triangles.size(), 14000u);
-  for (const GeneratedHand& hand : Hands()) {
-    EXPECT_GE(hand.mesh.triangles.size(), 5000u) << hand.name;
-    EXPECT_LE(hand.mesh.triangles.size(), 30000u) << hand.name;
-  }
-}
-
-TEST(MeshGenerator, ExtremeShapesStayValid) {
-  // The coarsest grid on the smallest surface gives the fewest isosurface triangles
-  // (the generator refines the grid to meet its budget); thick fingers crowded onto a
-  // narrow palm nearly touch, where careless simplification joins the two surfaces.
+TEST(MeshGenerator, HasTheTriangleCountAskedForWhateverTheShape) {
+  // Many triangles on a small hand need a finer grid than voxel_mm, as does the stubby
+  // hand; slender fingers on a coarse grid could lose their tips; crowded thick fingers
+  // nearly touch, where careless simplification joins the two surfaces.
   HandShape stubby = ShapeOfSize(120.0, 55.0);
   stubby.finger_thickness = 1.6;
   stubby.finger_length_ratio.fill(0.7);
   stubby.forearm_length_mm = 20.0;
   stubby.voxel_mm = 4.0;
+  HandShape slender = ShapeOfSize(260.0, 55.0);
+  slender.finger_thickness = 0.6;
+  slender.finger_length_ratio.fill(1.3);
+  slender.voxel_mm = 4.0;
   HandShape crowded = ShapeOfSize(192.4, 61.4);
   crowded.finger_thickness = 1.5;
   crowded.finger_length_ratio = {1.17, 1.12, 1.08, 0.84, 1.04};
   crowded.forearm_length_mm = 54.4;
   crowded.voxel_mm = 2.24;
-  for (const HandShape& shape : {stubby, crowded}) {
-    const HandMesh mesh = GenerateHandMesh(shape, Side::kRight);
-    EXPECT_GE(mesh.triangles.size(), 5000u);
-    EXPECT_LE(mesh.triangles.size(), 30000u);
-    EXPECT_EQ(NonManifoldEdges(mesh), 0);
-    EXPECT_EQ(ConnectedComponents(mesh), 1);
-    EXPECT_GT(SignedVolume(mesh), 0.0);
+  std::vector<GeneratedHand> hands = Hands();
+  for (const auto& [base, triangles] :
+       {std::pair{HandShape{}, 6000}, std::pair{HandShape{}, 20000},
+        std::pair{ShapeOfSize(150.0, 70.0), 20000}, std::pair{ShapeOfSize(215.0, 100.0), 6000},
+        std::pair{ShapeOfSize(215.0, 100.0), 30000}, std::pair{stubby, 10000},
+        std::pair{stubby, 30000}, std::pair{slender, 10000}, std::pair{crowded, 10000},
+        std::pair{crowded, 5000}}) {
+    HandShape shape = base;
+    shape.triangles = triangles;
+    hands.push_back({std::to_string(shape.length_mm) + " mm, " + std::to_string(triangles), shape,
+                     GenerateHandMesh(shape, Side::kRight)});
   }
+  for (const auto& [name, shape, mesh] : hands) {
+    EXPECT_LE(mesh.triangles.size(), static_cast<size_t>(shape.triangles)) << name;
+    EXPECT_GE(mesh.triangles.size(), static_cast<size_t>(0.97 * shape.triangles)) << name;
+    EXPECT_EQ(NonManifoldEdges(mesh), 0) << name;
+    EXPECT_EQ(ConnectedComponents(mesh), 1) << name;
+    EXPECT_GT(SignedVolume(mesh), 0.0) << name;
+    for (int finger = 0; finger < kNumFingers; ++finger) {
+      const int tip = FingerFirstJoint(finger) + 3;
+      // A fingertip cut off by the grid would be millimetres away.
+      EXPECT_LT(DistanceToSurface(mesh, mesh.joints[tip]), 1.0) << name << ": " << JointName(tip);
+    }
+    if (shape.length_mm == HandShape{}.length_mm) {
+      // The default hand more or less finely: the volume barely changes.
+      EXPECT_NEAR(SignedVolume(mesh) / SignedVolume(DefaultRightHand()), 1.0, 0.01) << name;
+    }
+  }
+}
+
+TEST(MeshGenerator, VoxelSizeSetsTheAccuracyNotTheTriangleCount) {
+  // Mean distance of the triangle centres to the field's zero surface: a finer grid
+  // gives the simplifier a truer surface to start from.
+  std::vector<double> mean_errors;
+  for (const double voxel : {1.2, 4.0}) {
+    HandShape shape;
+    shape.voxel_mm = voxel;
+    const HandMesh mesh = GenerateHandMesh(shape, Side::kRight);
+    EXPECT_LE(mesh.triangles.size(), 10000u) << voxel;
+    EXPECT_GE(mesh.triangles.size(), 9700u) << voxel;
+    const internal::SignedDistanceHand hand(shape);
+    double total = 0.0;
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+      total += std::abs(
+          hand.Distance((Corner(mesh, t, 0) + Corner(mesh, t, 1) + Corner(mesh, t, 2)) / 3.0));
+    }
+    mean_errors.push_back(total / mesh.triangles.size());
+  }
+  EXPECT_LT(mean_errors[0], 0.05) << "millimetres";
+  EXPECT_LT(mean_errors[0], 0.6 * mean_errors[1]);
 }
 
 TEST(MeshGenerator, EveryPartLabelOccurs) {
@@ -214,68 +241,15 @@ TEST(MeshGenerator, EveryPartLabelOccurs) {
   }
 }
 
-TEST(MeshGenerator, SkinInfluencesAreValid) {
+TEST(MeshGenerator, SkinsEveryVertexFromTheField) {
+  // The weights themselves are tested in signed_distance_hand_test.cc.
   for (const GeneratedHand& hand : Hands()) {
-    ASSERT_EQ(hand.mesh.skin.size(), hand.mesh.vertices.size());
-    for (const SkinInfluences& skin : hand.mesh.skin) {
-      float total = 0.f;
-      for (int slot = 0; slot < 4; ++slot) {
-        const float weight = skin.weights[slot];
-        ASSERT_GE(weight, 0.f);
-        if (weight == 0.f) {
-          ASSERT_EQ(skin.joints[slot], 0) << "unused slots name joint 0";
-        } else {
-          ASSERT_GE(skin.joints[slot], 0);
-          ASSERT_LT(skin.joints[slot], kNumJoints);
-          ASSERT_FALSE(IsTipJoint(skin.joints[slot])) << "tips have no bone";
-        }
-        if (slot > 0) {
-          ASSERT_LE(weight, skin.weights[slot - 1]) << "sorted by decreasing weight";
-          if (weight > 0.f) {
-            ASSERT_NE(skin.joints[slot], skin.joints[slot - 1]) << "one slot per joint";
-          }
-        }
-        total += weight;
-      }
-      ASSERT_GT(skin.weights[0], 0.f);
-      ASSERT_NEAR(total, 1.f, 1e-5f);
-    }
-  }
-}
-
-TEST(MeshGenerator, SkinBlendsAcrossJointsAndIsRigidBetweenThem) {
-  const HandMesh& mesh = DefaultRightHand();
-  int blended_near_pip = 0;
-  int rigid_mid_phalanx = 0;
-  const Eigen::Vector3d middle_of_proximal =
-      0.5 * (mesh.joints[kIndexMcp] + mesh.joints[kIndexPip]);
-  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
-    const Eigen::Vector3d vertex = mesh.vertices[i].cast<double>();
-    const SkinInfluences& skin = mesh.skin[i];
-    if ((vertex - mesh.joints[kIndexPip]).norm() < 10.0 && skin.weights[1] > 0.2f) {
-      ++blended_near_pip;
-      EXPECT_TRUE((skin.joints[0] == kIndexMcp && skin.joints[1] == kIndexPip) ||
-                  (skin.joints[0] == kIndexPip && skin.joints[1] == kIndexMcp));
-    }
-    if ((vertex - middle_of_proximal).norm() < 11.0) {
-      EXPECT_EQ(skin.joints[0], kIndexMcp);
-      if (skin.weights[0] == 1.f) ++rigid_mid_phalanx;
-    }
-  }
-  EXPECT_GT(blended_near_pip, 10);
-  EXPECT_GT(rigid_mid_phalanx, 10);
-}
-
-TEST(MeshGenerator, NeverWeightsOneFingerToAnother) {
-  for (const GeneratedHand& hand : Hands()) {
-    for (const SkinInfluences& skin : hand.mesh.skin) {
-      std::set<int> fingers;
-      for (int slot = 0; slot < 4; ++slot) {
-        if (skin.weights[slot] > 0.f && JointFinger(skin.joints[slot]) >= 0) {
-          fingers.insert(JointFinger(skin.joints[slot]));
-        }
-      }
-      ASSERT_LE(fingers.size(), 1u) << hand.name;
+    const internal::SignedDistanceHand field(hand.shape);
+    ASSERT_EQ(hand.mesh.skin.size(), hand.mesh.vertices.size()) << hand.name;
+    for (size_t i = 0; i < hand.mesh.vertices.size(); ++i) {
+      const SkinInfluences expected = internal::SkinInfluencesAt(field, hand.mesh.vertices[i].cast<double>());
+      ASSERT_EQ(hand.mesh.skin[i].joints, expected.joints) << hand.name;
+      ASSERT_EQ(hand.mesh.skin[i].weights, expected.weights) << hand.name;
     }
   }
 }
@@ -405,6 +379,8 @@ TEST(MeshGenerator, SetShapeKeyParsesAndValidates) {
   EXPECT_EQ(shape.finger_length_ratio[kRing], 1.1);
   SetShapeKey("voxel_mm", "2.5e0", &shape);
   EXPECT_EQ(shape.voxel_mm, 2.5);
+  SetShapeKey("triangles", "12000", &shape);
+  EXPECT_EQ(shape.triangles, 12000);
 
   const auto error_message = [&shape](std::string_view key, std::string_view value) {
     try {
@@ -427,7 +403,16 @@ TEST(MeshGenerator, SetShapeKeyParsesAndValidates) {
   EXPECT_THAT(error_message("lenght_mm", "185"),
               HasSubstr("unknown shape key 'lenght_mm' (valid: "));
   EXPECT_THAT(error_message("lenght_mm", "185"), HasSubstr("length_mm"));
+  EXPECT_EQ(error_message("triangles", "1.5e4"),
+            "shape key 'triangles': value '1.5e4' is not an integer");
+  EXPECT_THAT(error_message("triangles", "12000.0"), HasSubstr("not an integer"));
+  EXPECT_THAT(error_message("triangles", "many"), HasSubstr("not an integer"));
+  EXPECT_EQ(error_message("triangles", "4000"),
+            "shape key 'triangles': value 4000 is outside [5000, 30000]");
+  EXPECT_THAT(error_message("triangles", "-20000"), HasSubstr("is outside [5000, 30000]"));
+  EXPECT_THAT(error_message("triangles", "99999999999"), HasSubstr("is outside [5000, 30000]"));
   EXPECT_EQ(shape.length_mm, 200.0) << "a rejected value leaves the shape unchanged";
+  EXPECT_EQ(shape.triangles, 12000);
 }
 
 TEST(MeshGenerator, HelpListsEveryKeyWithItsRange) {
@@ -436,10 +421,11 @@ TEST(MeshGenerator, HelpListsEveryKeyWithItsRange) {
        {"length_mm [120, 260]", "palm_width_mm [55, 120]", "finger_thickness [0.6, 1.6]",
         "thumb_length_ratio [0.7, 1.3]", "index_length_ratio", "middle_length_ratio",
         "ring_length_ratio", "pinky_length_ratio", "forearm_length_mm [20, 150]",
-        "voxel_mm [0.8, 4]"}) {
+        "voxel_mm [0.8, 4]", "triangles [5000, 30000]"}) {
     EXPECT_THAT(help, HasSubstr(key));
   }
-  EXPECT_EQ(std::count(help.begin(), help.end(), '\n'), 10);
+  EXPECT_THAT(help, HasSubstr("default 10000"));
+  EXPECT_EQ(std::count(help.begin(), help.end(), '\n'), 11);
 }
 
 TEST(MeshGenerator, RejectsShapesOutsideTheRanges) {
@@ -456,6 +442,9 @@ TEST(MeshGenerator, RejectsShapesOutsideTheRanges) {
   EXPECT_THROW(GenerateHandMesh(shape, Side::kLeft), InputError);
   shape = HandShape{};
   shape.voxel_mm = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(GenerateHandMesh(shape, Side::kRight), InputError);
+  shape = HandShape{};
+  shape.triangles = 100;
   EXPECT_THROW(GenerateHandMesh(shape, Side::kRight), InputError);
 }
 

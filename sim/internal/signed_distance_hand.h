@@ -4,10 +4,11 @@
 // The field is a blend of primitives, each carried by one bone: a rounded palm slab
 // (the wrist's bone), an elliptic forearm stub (the forearm's bone) and one round cone
 // (a capsule whose radius tapers along it) per phalanx and for the thumb metacarpal.
+// The distances to the primitives also give the skin weights (hand_skin_weights.h).
 // Always built for a right hand in the mesh frame of mesh_generator.h; the left hand is
 // its mirror, made from the finished mesh.
-#ifndef HANDLOOP_SIM_SIGNED_DISTANCE_HAND_H_
-#define HANDLOOP_SIM_SIGNED_DISTANCE_HAND_H_
+#ifndef HANDLOOP_SIM_INTERNAL_SIGNED_DISTANCE_HAND_H_
+#define HANDLOOP_SIM_INTERNAL_SIGNED_DISTANCE_HAND_H_
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -16,7 +17,7 @@
 #include "sim/hand_skeleton.h"
 #include "sim/mesh_generator.h"
 
-namespace handloop::sim {
+namespace handloop::sim::internal {
 
 // A capsule whose radius changes linearly from start to end (an exact distance).
 struct RoundCone {
@@ -31,6 +32,9 @@ double RoundConeDistance(const RoundCone& cone, const Eigen::Vector3d& point);
 // Polynomial smooth minimum: equals min(a, b) where they differ by more than
 // blend_radius and rounds the crease between the two surfaces otherwise.
 double SmoothMin(double a, double b, double blend_radius);
+
+// Hermite step: 0 below edge0, 1 above edge1, smooth in between.
+double SmoothStep(double edge0, double edge1, double x);
 
 class SignedDistanceHand {
  public:
@@ -60,8 +64,12 @@ class SignedDistanceHand {
   const std::array<Eigen::Vector3d, kNumJoints>& joints() const { return joints_; }
 
   // Half-width of the band around a joint over which skin blends between the bones
-  // that meet there (about the surface radius at the joint).
+  // that meet there (hand_skin_weights.h): about the surface radius at the joint.
   double JointBlendBand(int joint) const { return joint_blend_band_[joint]; }
+
+  // The smallest radius of any finger, at the thinnest fingertip: the grid must be
+  // finer than this to resolve every finger.
+  double ThinnestRadius() const;
 
   // A box that contains the whole surface.
   Eigen::AlignedBox3d Bounds() const;
@@ -71,16 +79,20 @@ class SignedDistanceHand {
   struct PalmSlab {
     std::array<Eigen::Vector2d, 4> outline;  // core outline; the surface is rounding beyond
     double rounding = 0.0;
-    double centre_half_thickness = 0.0;  // of the core, in the middle of the palm
-    double knuckle_half_thickness = 0.0;  // of the core, at the middle MCP
-    double knuckle_y = 0.0;               // y of the middle MCP
+    // Half-thickness of the core at the wrist, the palm centre and the middle MCP.
+    double wrist_half_thickness = 0.0;
+    double centre_half_thickness = 0.0;
+    double knuckle_half_thickness = 0.0;
+    double knuckle_y = 0.0;  // y of the middle MCP
   };
-  // The forearm stub: an elliptic cylinder along y with rounded rims.
+  // The forearm stub: an elliptic cylinder along y with rounded rims, widening away
+  // from the wrist.
   struct ForearmStub {
     double start_y = 0.0;
     double end_y = 0.0;
-    double half_width = 0.0;      // along x
-    double half_thickness = 0.0;  // along z
+    Eigen::Vector2d wrist_semi_axes = Eigen::Vector2d::Zero();  // x and z, at y <= 0
+    Eigen::Vector2d full_semi_axes = Eigen::Vector2d::Zero();   // at y >= full_y
+    double full_y = 0.0;
     double rounding = 0.0;
   };
 
@@ -91,13 +103,13 @@ class SignedDistanceHand {
   ForearmStub forearm_;
   std::array<RoundCone, 3 * kNumFingers> phalanges_;  // indexed 3 * finger + segment
   std::array<Eigen::Vector3d, kNumJoints> joints_;
-  std::array<double, kNumJoints> joint_blend_band_{};
-  double knuckle_blend_ = 0.0;  // fingers into the palm
-  double thenar_blend_ = 0.0;   // thumb metacarpal into the palm
-  double wrist_blend_ = 0.0;    // forearm into the palm
-  double joint_blend_ = 0.0;    // phalanges of one finger into each other
+  std::array<double, kNumJoints> joint_blend_band_{};  // see JointBlendBand
+  double knuckle_blend_ = 0.0;                         // fingers into the palm
+  double thenar_blend_ = 0.0;                          // thumb metacarpal into the palm
+  double wrist_blend_ = 0.0;                           // forearm into the palm
+  double joint_blend_ = 0.0;                           // phalanges of one finger into each other
 };
 
-}  // namespace handloop::sim
+}  // namespace handloop::sim::internal
 
-#endif  // HANDLOOP_SIM_SIGNED_DISTANCE_HAND_H_
+#endif  // HANDLOOP_SIM_INTERNAL_SIGNED_DISTANCE_HAND_H_

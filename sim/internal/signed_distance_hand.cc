@@ -1,10 +1,10 @@
-#include "sim/signed_distance_hand.h"
+#include "sim/internal/signed_distance_hand.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace handloop::sim {
+namespace handloop::sim::internal {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -16,21 +16,24 @@ constexpr double kReferencePalmWidth = 85.0;
 // Wrist joint to middle MCP, as a fraction of length_mm.
 constexpr double kPalmLengthFraction = 0.54;
 
-// Average-adult proportions, rounded from joint-centre bone lengths (Buryanov and
-// Kotiuk 2010) and fitted so the default hand matches a 185 mm adult hand.
+// Average-adult proportions: phalanx length ratios roughly as in anthropometric surveys
+// (e.g. Buryanov and Kotiuk 2010), rounded and tuned by eye, not fitted to data.
 //
-// finger | length | segments (of length)  | radii mm at joints 0..2 and tip sphere | splay | MCP back
-// thumb  | 0.56 L | 0.44 0.31 0.25        | 12.0 10.0 9.2 8.4                      | below | -
-// index  | 0.92 F | 0.50 0.28 0.22        |  9.5  8.6 7.7 7.2                      |  7 deg | 0.020 L
-// middle | 1.00 F | 0.50 0.29 0.21        |  9.8  8.9 7.9 7.4                      |  0 deg | 0
-// ring   | 0.95 F | 0.49 0.29 0.22        |  9.2  8.3 7.4 6.9                      | -7 deg | 0.025 L
-// pinky  | 0.80 F | 0.47 0.27 0.26        |  8.2  7.3 6.6 6.1                      | -15 deg| 0.060 L
+// finger | length | segments, of length | radii mm: joints 0..2, tip | splay   | MCP back
+// thumb  | 0.56 L | 0.44 0.31 0.25      | 12.0 10.0 9.2 8.4          | below   | -
+// index  | 0.92 F | 0.50 0.28 0.22      |  9.5  8.6 7.7 7.2          |  7 deg  | 0.020 L
+// middle | 1.00 F | 0.50 0.29 0.21      |  9.8  8.9 7.9 7.4          |  0 deg  | 0
+// ring   | 0.95 F | 0.49 0.29 0.22      |  9.2  8.3 7.4 6.9          | -7 deg  | 0.025 L
+// pinky  | 0.80 F | 0.47 0.27 0.26      |  8.2  7.3 6.6 6.1          | -15 deg | 0.060 L
 //
-// L is length_mm, F the middle finger's length (middle MCP to tip surface) that puts its
-// tip at L from the wrist. A finger's length runs from its first joint (CMC for the
-// thumb) to the tip surface; the last segment ends at the tip surface. Splay turns a
-// straight finger from -y toward the thumb; "MCP back" moves the knuckle toward the
-// wrist, so the knuckles form the usual arc.
+// L is length_mm; F is the middle finger length (middle MCP to tip surface) that puts the
+// middle tip at L from the wrist. Each length is then scaled by the finger's
+// finger_length_ratio, so with middle_length_ratio != 1 the middle tip is no longer at L.
+// A finger's length runs from its first joint (CMC for the thumb) to its tip surface;
+// the last segment ends there. Radii are at finger_thickness 1 and kReferencePalmWidth;
+// the tip radius is that of the rounded end. Splay turns a straight finger from -y
+// toward the thumb; "MCP back" moves the knuckle toward the wrist, so the knuckles form
+// the usual arc.
 struct FingerProportions {
   double length;
   std::array<double, 3> segments;
@@ -60,20 +63,29 @@ constexpr double kThumbPhalanxAngle = 52.0;
 constexpr double kThumbPhalanxTilt = 6.0;
 
 // Palm and forearm cross-sections at kReferencePalmWidth, millimetres.
+// The palm is 31 mm thick at the wrist, 28 mm in its centre and 22 mm at the knuckles
+// (twice core half-thickness plus rounding); the forearm widens from the wrist to its
+// full size at kForearmFullAt of length_mm beyond it.
 constexpr double kPalmRounding = 10.5;
-constexpr double kPalmCoreHalfThickness = 3.5;   // total thickness 2 * (3.5 + 10.5) = 28
+constexpr double kWristCoreHalfThickness = 5.0;
+constexpr double kPalmCoreHalfThickness = 3.5;
 constexpr double kKnuckleCoreHalfThickness = 0.5;
-constexpr double kPalmBaseHalfWidth = 28.0;      // surface, at the wrist joint
-constexpr double kForearmHalfWidth = 29.0;
-constexpr double kForearmHalfThickness = 21.0;
+constexpr double kPalmBaseHalfWidth = 28.0;  // surface, at the wrist joint
+constexpr double kForearmWristHalfWidth = 26.5;
+constexpr double kForearmWristHalfThickness = 17.0;
+constexpr double kForearmFullHalfWidth = 30.5;
+constexpr double kForearmFullHalfThickness = 21.5;
+constexpr double kForearmFullAt = 0.65;
 constexpr double kForearmRounding = 5.0;
-constexpr double kForearmOverlap = 0.06;  // stub starts this fraction of length_mm distal
+constexpr double kForearmOverlap = 0.06;  // the stub starts inside the palm base
 
 // Blend radii at kReferencePalmWidth, millimetres.
 constexpr double kKnuckleBlend = 4.5;
 constexpr double kThenarBlend = 10.0;
-constexpr double kWristBlend = 8.0;
+constexpr double kWristBlend = 10.0;
 constexpr double kJointBlend = 1.5;
+
+double Mix(double a, double b, double t) { return a + (b - a) * t; }
 
 double Sign(double value) { return value > 0.0 ? 1.0 : (value < 0.0 ? -1.0 : 0.0); }
 
@@ -134,8 +146,8 @@ double RoundConeDistance(const RoundCone& cone, const Eigen::Vector3d& point) {
   const double along_squared = along * along * length_squared;
   const double beyond_squared = beyond_end * beyond_end * length_squared;
 
-  const double threshold = Sign(radius_difference) * radius_difference * radius_difference *
-                           across_squared;
+  const double threshold =
+      Sign(radius_difference) * radius_difference * radius_difference * across_squared;
   if (Sign(beyond_end) * slant_squared * beyond_squared > threshold) {
     return std::sqrt(across_squared + beyond_squared) * inverse_length_squared - cone.end_radius;
   }
@@ -143,7 +155,14 @@ double RoundConeDistance(const RoundCone& cone, const Eigen::Vector3d& point) {
     return std::sqrt(across_squared + along_squared) * inverse_length_squared - cone.start_radius;
   }
   return (std::sqrt(across_squared * slant_squared * inverse_length_squared) +
-          along * radius_difference) * inverse_length_squared - cone.start_radius;
+          along * radius_difference) *
+             inverse_length_squared -
+         cone.start_radius;
+}
+
+double SmoothStep(double edge0, double edge1, double x) {
+  const double t = std::clamp((x - edge0) / (edge1 - edge0), 0.0, 1.0);
+  return t * t * (3.0 - 2.0 * t);
 }
 
 double SmoothMin(double a, double b, double blend_radius) {
@@ -162,14 +181,14 @@ SignedDistanceHand::SignedDistanceHand(const HandShape& shape) {
   wrist_blend_ = kWristBlend * size;
   joint_blend_ = kJointBlend * size;
 
-  joints_.fill(Eigen::Vector3d::Zero());
-  joints_[kWrist] = Eigen::Vector3d::Zero();
+  joints_.fill(Eigen::Vector3d::Zero());  // the wrist is the origin, at the palm base centre
 
   // Knuckles: the outer surfaces of the index and pinky MCPs span palm_width_mm. The
   // smooth union swells where palm and finger surfaces meet by a quarter blend radius.
   const double swell = knuckle_blend_ * 0.25;
   const double index_knuckle_x = width / 2 - kProportions[kIndex].radii[0] * radius_scale - swell;
-  const double pinky_knuckle_x = -(width / 2 - kProportions[kPinky].radii[0] * radius_scale - swell);
+  const double pinky_knuckle_x =
+      -(width / 2 - kProportions[kPinky].radii[0] * radius_scale - swell);
   const double knuckle_spacing = (index_knuckle_x - pinky_knuckle_x) / 3.0;
   const double middle_knuckle_y = -kPalmLengthFraction * length;
 
@@ -208,18 +227,22 @@ SignedDistanceHand::SignedDistanceHand(const HandShape& shape) {
     const int first = FingerFirstJoint(finger);
     joints_[first] = first_joint;
     joints_[first + 1] = first_joint + directions[0] * proportions.segments[0] * finger_length;
-    joints_[first + 2] = joints_[first + 1] + directions[1] * proportions.segments[1] * finger_length;
+    joints_[first + 2] =
+        joints_[first + 1] + directions[1] * proportions.segments[1] * finger_length;
     const Eigen::Vector3d tip_sphere_centre =
         joints_[first + 2] + directions[1] * (last_segment - radii[3]);
     joints_[first + 3] = tip_sphere_centre + directions[1] * radii[3];
 
     phalanges_[3 * finger + 0] = MakeCone(joints_[first], joints_[first + 1], radii[0], radii[1]);
-    phalanges_[3 * finger + 1] = MakeCone(joints_[first + 1], joints_[first + 2], radii[1], radii[2]);
-    phalanges_[3 * finger + 2] = MakeCone(joints_[first + 2], tip_sphere_centre, radii[2], radii[3]);
+    phalanges_[3 * finger + 1] =
+        MakeCone(joints_[first + 1], joints_[first + 2], radii[1], radii[2]);
+    phalanges_[3 * finger + 2] =
+        MakeCone(joints_[first + 2], tip_sphere_centre, radii[2], radii[3]);
     for (int i = 0; i < 3; ++i) joint_blend_band_[first + i] = radii[i];
   }
 
   palm_.rounding = kPalmRounding * size;
+  palm_.wrist_half_thickness = kWristCoreHalfThickness * size;
   palm_.centre_half_thickness = kPalmCoreHalfThickness * size;
   palm_.knuckle_half_thickness = kKnuckleCoreHalfThickness * size;
   palm_.knuckle_y = middle_knuckle_y;
@@ -229,23 +252,29 @@ SignedDistanceHand::SignedDistanceHand(const HandShape& shape) {
                    Eigen::Vector2d(knuckle_half_width, joints_[kIndexMcp].y()),
                    Eigen::Vector2d(-knuckle_half_width, joints_[kPinkyMcp].y()),
                    Eigen::Vector2d(-base_half_width, -palm_.rounding)};
-  joint_blend_band_[kWrist] = (palm_.centre_half_thickness + palm_.rounding);
+  // The wrist bends over about half the palm's thickness on either side.
+  joint_blend_band_[kWrist] = palm_.centre_half_thickness + palm_.rounding;
 
   forearm_.start_y = -kForearmOverlap * length;
   forearm_.end_y = shape.forearm_length_mm;
-  forearm_.half_width = kForearmHalfWidth * size;
-  forearm_.half_thickness = kForearmHalfThickness * size;
   forearm_.rounding = kForearmRounding * size;
+  forearm_.wrist_semi_axes =
+      Eigen::Vector2d(kForearmWristHalfWidth, kForearmWristHalfThickness) * size;
+  forearm_.full_semi_axes =
+      Eigen::Vector2d(kForearmFullHalfWidth, kForearmFullHalfThickness) * size;
+  forearm_.full_y = kForearmFullAt * length;
   joints_[kForearm] = Eigen::Vector3d(0.0, forearm_.end_y, 0.0);
 }
 
 double SignedDistanceHand::PalmDistance(const Eigen::Vector3d& point) const {
-  // The core thins from the palm centre toward the knuckles.
+  // The core thins from the wrist to the palm centre and on to the knuckles.
+  constexpr double kCentre = 0.45;
   const double toward_knuckles = std::clamp(point.y() / palm_.knuckle_y, 0.0, 1.0);
-  const double blend = std::clamp((toward_knuckles - 0.45) / 0.55, 0.0, 1.0);
-  const double smooth = blend * blend * (3.0 - 2.0 * blend);
-  const double half_thickness = palm_.centre_half_thickness +
-      (palm_.knuckle_half_thickness - palm_.centre_half_thickness) * smooth;
+  const double half_thickness = toward_knuckles < kCentre
+                                    ? Mix(palm_.wrist_half_thickness, palm_.centre_half_thickness,
+                                          SmoothStep(0.0, kCentre, toward_knuckles))
+                                    : Mix(palm_.centre_half_thickness, palm_.knuckle_half_thickness,
+                                          SmoothStep(kCentre, 1.0, toward_knuckles));
   const double planar = PolygonDistance(palm_.outline, Eigen::Vector2d(point.x(), point.y()));
   return Extrude(planar, std::abs(point.z()) - half_thickness) - palm_.rounding;
 }
@@ -253,13 +282,16 @@ double SignedDistanceHand::PalmDistance(const Eigen::Vector3d& point) const {
 double SignedDistanceHand::ForearmDistance(const Eigen::Vector3d& point) const {
   // Ellipse distance in the xz cross-section by Inigo Quilez's first-order
   // approximation, exact on the ellipse and close near it.
-  const Eigen::Vector2d semi_axes(forearm_.half_width - forearm_.rounding,
-                                  forearm_.half_thickness - forearm_.rounding);
+  const double widening = std::clamp(point.y() / forearm_.full_y, 0.0, 1.0);
+  const Eigen::Vector2d semi_axes =
+      (forearm_.wrist_semi_axes + widening * (forearm_.full_semi_axes - forearm_.wrist_semi_axes))
+          .array() -
+      forearm_.rounding;
   const Eigen::Vector2d across(point.x(), point.z());
   const double scaled = across.cwiseQuotient(semi_axes).norm();
   const double scaled_twice = across.cwiseQuotient(semi_axes.cwiseProduct(semi_axes)).norm();
-  const double ellipse = scaled_twice > 1e-12 ? scaled * (scaled - 1.0) / scaled_twice
-                                              : -semi_axes.minCoeff();
+  const double ellipse =
+      scaled_twice > 1e-12 ? scaled * (scaled - 1.0) / scaled_twice : -semi_axes.minCoeff();
   const double centre_y = 0.5 * (forearm_.start_y + forearm_.end_y);
   const double half_length = 0.5 * (forearm_.end_y - forearm_.start_y) - forearm_.rounding;
   return Extrude(ellipse, std::abs(point.y() - centre_y) - half_length) - forearm_.rounding;
@@ -275,8 +307,8 @@ double SignedDistanceHand::Distance(const Eigen::Vector3d& point) const {
   // The thumb metacarpal melts into the palm (the thenar eminence) and the forearm into
   // the palm base; fingers join that body with a small fillet but never each other, so
   // the gaps between them stay open.
-  double body = SmoothMin(PalmDistance(point),
-                          RoundConeDistance(phalanges_[3 * kThumb], point), thenar_blend_);
+  double body = SmoothMin(PalmDistance(point), RoundConeDistance(phalanges_[3 * kThumb], point),
+                          thenar_blend_);
   body = SmoothMin(body, ForearmDistance(point), wrist_blend_);
   double fingers = std::numeric_limits<double>::infinity();
   for (int finger = 0; finger < kNumFingers; ++finger) {
@@ -301,17 +333,26 @@ int SignedDistanceHand::PrimitiveFinger(int primitive) {
   return primitive < 2 ? -1 : (primitive - 2) / 3;
 }
 
+double SignedDistanceHand::ThinnestRadius() const {
+  double thinnest = std::numeric_limits<double>::infinity();
+  for (const RoundCone& cone : phalanges_) {
+    thinnest = std::min({thinnest, cone.start_radius, cone.end_radius});
+  }
+  return thinnest;
+}
+
 Eigen::AlignedBox3d SignedDistanceHand::Bounds() const {
   Eigen::AlignedBox3d bounds;
-  const double palm_half_thickness = palm_.centre_half_thickness + palm_.rounding;
+  const double palm_half_thickness = palm_.wrist_half_thickness + palm_.rounding;
   for (const Eigen::Vector2d& corner : palm_.outline) {
     const Eigen::Vector3d centre(corner.x(), corner.y(), 0.0);
     const Eigen::Vector3d extent(palm_.rounding, palm_.rounding, palm_half_thickness);
     bounds.extend(centre - extent);
     bounds.extend(centre + extent);
   }
-  bounds.extend(Eigen::Vector3d(-forearm_.half_width, forearm_.start_y, -forearm_.half_thickness));
-  bounds.extend(Eigen::Vector3d(forearm_.half_width, forearm_.end_y, forearm_.half_thickness));
+  const Eigen::Vector2d& widest = forearm_.full_semi_axes;
+  bounds.extend(Eigen::Vector3d(-widest.x(), forearm_.start_y, -widest.y()));
+  bounds.extend(Eigen::Vector3d(widest.x(), forearm_.end_y, widest.y()));
   for (const RoundCone& cone : phalanges_) {
     bounds.extend(Eigen::AlignedBox3d(cone.start.array() - cone.start_radius,
                                       cone.start.array() + cone.start_radius));
@@ -325,4 +366,4 @@ Eigen::AlignedBox3d SignedDistanceHand::Bounds() const {
   return bounds;
 }
 
-}  // namespace handloop::sim
+}  // namespace handloop::sim::internal
