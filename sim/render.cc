@@ -1,107 +1,29 @@
 #include "sim/render.h"
 
-#include <embree3/rtcore.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
-#include "sim/render_primitives.h"
+#include "sim/internal/analytic_primitives.h"
+#include "sim/internal/embree_scene.h"
+#include "sim/internal/render_threads.h"
+#include "sim/internal/tile_coverage.h"
 
 namespace handloop::sim {
 namespace {
 
+using internal::EmbreeScene;
+using internal::kTileHeight;
+using internal::kTileWidth;
+using internal::MeshHit;
 using internal::PixelRect;
 using internal::PreparedPrimitive;
 using internal::RenderThreadPool;
 using internal::ScopedFlushDenormals;
-
-// One rtcIntersect16 packet traces a kTileWidth x kTileHeight block of pixels. A
-// square block keeps the rays coherent: on a 10k-triangle sphere at 400 mm, 4x2
-// packets of 8 traced 1.6x faster than rows of 8, and 4x4 packets of 16 a further
-// 1.25x faster than 4x2 (Embree runs 16-wide packets as two 8-wide ones without
-// AVX-512).
-constexpr int kTileWidth = 4;
-constexpr int kTileHeight = 4;
-constexpr int kPacketSize = kTileWidth * kTileHeight;
-static_assert(kPacketSize == 16, "a packet holds 16 rays");
-
-// Embree's own thread count is fixed so that BVH builds and refits are the same
-// whatever the render thread count. (With TBB this caps TBB's process-wide
-// parallelism at 1 while the device lives; see render.h.)
-constexpr char kDeviceConfig[] = "threads=1,set_affinity=0";
-
-constexpr unsigned kMeshGeometryId = 0;
-constexpr float kNoHit = std::numeric_limits<float>::infinity();
-
-const char* EmbreeErrorName(RTCError code) {
-  switch (code) {
-    case RTC_ERROR_NONE:
-      return "no error";
-    case RTC_ERROR_UNKNOWN:
-      return "unknown error";
-    case RTC_ERROR_INVALID_ARGUMENT:
-      return "invalid argument";
-    case RTC_ERROR_INVALID_OPERATION:
-      return "invalid operation";
-    case RTC_ERROR_OUT_OF_MEMORY:
-      return "out of memory";
-    case RTC_ERROR_UNSUPPORTED_CPU:
-      return "unsupported CPU";
-    case RTC_ERROR_CANCELLED:
-      return "cancelled";
-  }
-  return "unrecognised error";
-}
-
-// Collects Embree's errors. Its callback must not throw through the C API, so the
-// first error is kept and thrown after the call that raised it.
-class EmbreeErrors {
- public:
-  static void Callback(void* user, RTCError code, const char* message) {
-    auto* self = static_cast<EmbreeErrors*>(user);
-    std::lock_guard<std::mutex> lock(self->mutex_);
-    if (!self->first_.empty()) return;
-    self->first_ =
-        std::string(EmbreeErrorName(code)) + (message ? std::string(": ") + message : "");
-  }
-
-  void ThrowIfAny(const char* during) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (first_.empty()) return;
-    const std::string message = "Embree failed while " + std::string(during) + ": " + first_;
-    first_.clear();
-    throw std::runtime_error(message);
-  }
-
- private:
-  std::mutex mutex_;
-  std::string first_;
-};
-
-struct DeviceDeleter {
-  void operator()(RTCDeviceTy* device) const { rtcReleaseDevice(device); }
-};
-struct SceneDeleter {
-  void operator()(RTCSceneTy* scene) const { rtcReleaseScene(scene); }
-};
-struct GeometryDeleter {
-  void operator()(RTCGeometryTy* geometry) const { rtcReleaseGeometry(geometry); }
-};
-
-// Embree's answer for one pixel of the mesh's bounds.
-struct MeshHit {
-  float t = kNoHit;  // z depth
-  unsigned triangle = 0;
-  float u = 0.f;  // barycentric weights of vertices 1 and 2
-  float v = 0.f;
-  float normal[3] = {0.f, 0.f, 0.f};  // unnormalized geometric normal
-};
 
 // Row pointers of the requested images; null when not requested.
 struct RowTargets {
@@ -147,7 +69,7 @@ class DepthRenderer::Impl {
 
   float* MutableVertices() {
     vertices_written_ = true;
-    return vertices_.data();
+    return scene_->vertices();
   }
   void CommitVertices();
   void SetPrimitives(std::vector<Primitive> primitives);
@@ -170,7 +92,6 @@ class DepthRenderer::Impl {
 
   RowTargets RowsAt(int y) const;
   void RenderRows(int worker);
-  void TraceMeshTiles(int y0, int y_end, WorkerState* state) const;
   void ResolveRow(int y, const MeshHit* mesh_hits, WorkerState* state) const;
   void WriteRow(const RowTargets& row, int y, int x0, int x1, const MeshHit* mesh_hits,
                 WorkerState* state) const;
@@ -185,12 +106,7 @@ class DepthRenderer::Impl {
   std::vector<double> ray_x_, ray_y_;
   std::vector<float> ray_x_float_, ray_y_float_;
 
-  EmbreeErrors errors_;  // outlives the device, which reports into it
-  std::unique_ptr<RTCDeviceTy, DeviceDeleter> device_;
-  std::unique_ptr<RTCSceneTy, SceneDeleter> scene_;
-  std::unique_ptr<RTCGeometryTy, GeometryDeleter> mesh_;  // null for an empty mesh
-  // x y z per vertex plus one float: Embree loads vertices 16 bytes at a time.
-  std::vector<float> vertices_;
+  std::unique_ptr<EmbreeScene> scene_;       // the mesh and its vertex buffer
   std::vector<std::uint8_t> corner_labels_;  // 3 per triangle
   std::vector<unsigned> indices_;            // 3 per triangle
   bool vertices_written_ = false;
@@ -241,7 +157,6 @@ DepthRenderer::Impl::Impl(const CameraIntrinsics& intrinsics,
       if (!vertex_labels.empty()) corner_labels_[3 * i + corner] = vertex_labels[vertex];
     }
   }
-  vertices_.assign(3 * static_cast<size_t>(num_vertices) + 1, 0.f);
   coverage_ = std::make_unique<internal::TileCoverage>(intrinsics, kTileWidth, kTileHeight,
                                                        indices_, num_vertices);
 
@@ -254,31 +169,7 @@ DepthRenderer::Impl::Impl(const CameraIntrinsics& intrinsics,
     ray_y_float_.push_back(static_cast<float>(ray_y_.back()));
   }
 
-  device_.reset(rtcNewDevice(kDeviceConfig));
-  if (!device_) {
-    throw std::runtime_error(std::string("DepthRenderer: cannot create the Embree device: ") +
-                             EmbreeErrorName(rtcGetDeviceError(nullptr)));
-  }
-  rtcSetDeviceErrorFunction(device_.get(), &EmbreeErrors::Callback, &errors_);
-  scene_.reset(rtcNewScene(device_.get()));
-  errors_.ThrowIfAny("creating the scene");
-  // A deforming mesh: refit the BVH every frame instead of rebuilding it.
-  rtcSetSceneFlags(scene_.get(), RTC_SCENE_FLAG_DYNAMIC);
-  rtcSetSceneBuildQuality(scene_.get(), RTC_BUILD_QUALITY_LOW);
-  if (!triangles.empty()) {
-    mesh_.reset(rtcNewGeometry(device_.get(), RTC_GEOMETRY_TYPE_TRIANGLE));
-    errors_.ThrowIfAny("creating the mesh");
-    rtcSetGeometryBuildQuality(mesh_.get(), RTC_BUILD_QUALITY_REFIT);
-    rtcSetSharedGeometryBuffer(mesh_.get(), RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                               vertices_.data(), 0, 3 * sizeof(float), num_vertices);
-    auto* indices = static_cast<unsigned*>(
-        rtcSetNewGeometryBuffer(mesh_.get(), RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
-                                3 * sizeof(unsigned), triangles.size()));
-    errors_.ThrowIfAny("allocating the mesh's index buffer");
-    std::copy(indices_.begin(), indices_.end(), indices);
-    rtcAttachGeometryByID(scene_.get(), mesh_.get(), kMeshGeometryId);
-    errors_.ThrowIfAny("attaching the mesh");
-  }
+  scene_ = std::make_unique<EmbreeScene>(num_vertices, indices_);
 
   workers_.resize(threads);
   for (WorkerState& worker : workers_) {
@@ -292,19 +183,14 @@ DepthRenderer::Impl::Impl(const CameraIntrinsics& intrinsics,
 }
 
 void DepthRenderer::Impl::CommitVertices() {
-  if (mesh_) {
+  if (scene_->has_mesh()) {
     ScopedFlushDenormals flush_denormals;
-    rtcUpdateGeometryBuffer(mesh_.get(), RTC_BUFFER_TYPE_VERTEX, 0);
-    rtcCommitGeometry(mesh_.get());
-    rtcCommitScene(scene_.get());  // a refit after the first build
-    errors_.ThrowIfAny("committing the mesh vertices");
-    if (!coverage_->MarkMesh(vertices_.data())) {
+    scene_->Commit();
+    if (!coverage_->MarkMesh(scene_->vertices())) {
       // Some vertex is at or behind the camera plane: trace the BVH's whole bounds.
-      RTCBounds bounds;
-      rtcGetSceneBounds(scene_.get(), &bounds);
-      coverage_->MarkRect(
-          internal::ProjectedBounds(intrinsics_, {bounds.lower_x, bounds.lower_y, bounds.lower_z},
-                                    {bounds.upper_x, bounds.upper_y, bounds.upper_z}));
+      Eigen::Vector3d lower, upper;
+      scene_->Bounds(&lower, &upper);
+      coverage_->MarkRect(internal::ProjectedBounds(intrinsics_, lower, upper));
     }
     mesh_bounds_ = coverage_->bounds();
   }
@@ -328,7 +214,7 @@ void DepthRenderer::Impl::SetPrimitives(std::vector<Primitive> primitives) {
 
 void DepthRenderer::Impl::Render(const RenderOutputs& outputs, RenderedFrame* frame) {
   if (frame == nullptr) throw std::invalid_argument("DepthRenderer::Render: frame is null");
-  if (mesh_ && !committed_) {
+  if (scene_->has_mesh() && !committed_) {
     throw std::logic_error(
         "DepthRenderer::Render: the mesh vertices were never committed; call CommitVertices "
         "after writing MutableVertices()");
@@ -347,7 +233,7 @@ void DepthRenderer::Impl::Render(const RenderOutputs& outputs, RenderedFrame* fr
   targets_[4] = Target(outputs.normals, rows, cols, CV_32FC3, &frame->normals);
   targets_[5] = Target(outputs.normals, rows, cols, CV_32F, &frame->incidence);
 
-  frame_bounds_ = mesh_ ? mesh_bounds_ : PixelRect{};
+  frame_bounds_ = scene_->has_mesh() ? mesh_bounds_ : PixelRect{};
   frame_primitives_.clear();
   for (size_t i = 0; i < primitives_.size(); ++i) {
     if (primitive_bounds_[i].Empty()) continue;
@@ -360,7 +246,7 @@ void DepthRenderer::Impl::Render(const RenderOutputs& outputs, RenderedFrame* fr
   } else {
     RenderRows(0);
   }
-  errors_.ThrowIfAny("tracing rays");
+  scene_->ThrowIfFailed("tracing rays");
 
   // Integer sums in worker order: deterministic.
   stats_ = RenderStats{};
@@ -390,76 +276,17 @@ void DepthRenderer::Impl::RenderRows(int worker) {
   for (int group = worker; group < num_groups; group += num_threads_) {
     const int y0 = group * kTileHeight;
     const int y_end = std::min(y0 + kTileHeight, intrinsics_.height);
-    const bool traces_mesh =
-        mesh_ && !mesh_bounds_.Empty() && y0 < mesh_bounds_.y1 && y_end > mesh_bounds_.y0;
-    if (traces_mesh) TraceMeshTiles(y0, y_end, &state);
+    const bool traces_mesh = scene_->has_mesh() && !mesh_bounds_.Empty() && y0 < mesh_bounds_.y1 &&
+                             y_end > mesh_bounds_.y0;
+    if (traces_mesh) {
+      state.stats.rays_cast +=
+          scene_->TraceTileRow(*coverage_, y0, y_end, intrinsics_.width, ray_x_float_.data(),
+                               ray_y_float_.data(), state.mesh_hits.data());
+    }
     for (int y = y0; y < y_end; ++y) {
       const bool row_has_mesh = traces_mesh && mesh_bounds_.ContainsRow(y);
       ResolveRow(y, row_has_mesh ? &state.mesh_hits[(y - y0) * intrinsics_.width] : nullptr,
                  &state);
-    }
-  }
-}
-
-void DepthRenderer::Impl::TraceMeshTiles(int y0, int y_end, WorkerState* state) const {
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  const int width = intrinsics_.width;
-  const int tile_y = y0 / kTileHeight;
-  alignas(64) RTCRayHit16 packet;
-  for (int lane = 0; lane < kPacketSize; ++lane) {
-    packet.ray.org_x[lane] = 0.f;
-    packet.ray.org_y[lane] = 0.f;
-    packet.ray.org_z[lane] = 0.f;
-    packet.ray.dir_z[lane] = 1.f;
-    packet.ray.tnear[lane] = 0.f;
-    packet.ray.time[lane] = 0.f;
-    packet.ray.mask[lane] = 0xFFFFFFFFu;  // Debian's Embree has ray masks enabled
-    packet.ray.id[lane] = lane;
-    packet.ray.flags[lane] = 0;
-    packet.hit.primID[lane] = RTC_INVALID_GEOMETRY_ID;
-    packet.hit.instID[0][lane] = RTC_INVALID_GEOMETRY_ID;
-  }
-  for (int tile_x = mesh_bounds_.x0 / kTileWidth; tile_x * kTileWidth < mesh_bounds_.x1; ++tile_x) {
-    const int x0 = tile_x * kTileWidth;
-    const int x_end = std::min(x0 + kTileWidth, width);
-    if (!coverage_->Covered(tile_x, tile_y)) {
-      for (int y = y0; y < y_end; ++y) {
-        for (int x = x0; x < x_end; ++x) state->mesh_hits[(y - y0) * width + x].t = kNoHit;
-      }
-      continue;
-    }
-    alignas(64) int valid[kPacketSize];
-    for (int lane = 0; lane < kPacketSize; ++lane) {
-      const int x = x0 + lane % kTileWidth;
-      const int y = y0 + lane / kTileWidth;
-      const bool inside = x < x_end && y < y_end;  // tiles may overhang the image
-      valid[lane] = inside ? -1 : 0;
-      // Only what Embree overwrites, and the direction, changes from tile to tile.
-      packet.ray.dir_x[lane] = inside ? ray_x_float_[x] : 0.f;
-      packet.ray.dir_y[lane] = inside ? ray_y_float_[y] : 0.f;
-      packet.ray.tfar[lane] = kNoHit;
-      packet.hit.geomID[lane] = RTC_INVALID_GEOMETRY_ID;
-      state->stats.rays_cast += inside ? 1 : 0;
-    }
-    rtcIntersect16(valid, scene_.get(), &context, &packet);
-    for (int lane = 0; lane < kPacketSize; ++lane) {
-      if (valid[lane] == 0) continue;
-      const int x = x0 + lane % kTileWidth;
-      const int y = y0 + lane / kTileWidth;
-      MeshHit& hit = state->mesh_hits[(y - y0) * width + x];
-      if (packet.hit.geomID[lane] == RTC_INVALID_GEOMETRY_ID) {
-        hit.t = kNoHit;
-        continue;
-      }
-      hit.t = packet.ray.tfar[lane];
-      hit.triangle = packet.hit.primID[lane];
-      hit.u = packet.hit.u[lane];
-      hit.v = packet.hit.v[lane];
-      hit.normal[0] = packet.hit.Ng_x[lane];
-      hit.normal[1] = packet.hit.Ng_y[lane];
-      hit.normal[2] = packet.hit.Ng_z[lane];
     }
   }
 }
@@ -490,7 +317,7 @@ void DepthRenderer::Impl::ResolveRow(int y, const MeshHit* mesh_hits, WorkerStat
   std::fill(which + x0, which + x1, kHitNothing);
   if (mesh_hits != nullptr) {
     for (int x = mesh_bounds_.x0; x < mesh_bounds_.x1; ++x) {
-      if (mesh_hits[x].t != kNoHit) {
+      if (mesh_hits[x].t != internal::kNoMeshHit) {
         nearest[x] = mesh_hits[x].t;
         which[x] = kHitMesh;
       }

@@ -6,7 +6,7 @@
 // All geometry is given in the camera frame, millimetres.
 //
 // Output is a pure function of the inputs: bitwise identical for any thread count.
-// The mesh is ray cast with Embree in 8-ray packets over 4 x 2 pixel tiles, only in
+// The mesh is ray cast with Embree in 16-ray packets over 4 x 4 pixel tiles, only in
 // tiles its projection can cover; primitives are intersected analytically in double
 // precision. CommitVertices and Render set flush-to-zero / denormals-are-zero on the
 // calling thread while they run and restore the caller's mode afterwards.

@@ -10,10 +10,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
 #include "sim/input_error.h"
+#include "sim/internal/glb_bytes.h"
 #include "sim/internal/joint_names.h"
 
 namespace handloop::sim {
@@ -410,7 +412,21 @@ void SaveHandMesh(const HandMesh& mesh, Side side, const std::string& path,
   // Written beside the target and renamed, so a reader never sees half a file.
   const std::string temporary = path + ".partial";
   Assimp::Exporter exporter;
-  if (exporter.Export(&scene, options.format, temporary) != aiReturn_SUCCESS) {
+  bool written = false;
+  if (options.format == "glb2") {
+    const aiExportDataBlob* blob = exporter.ExportToBlob(&scene, options.format);
+    if (blob != nullptr && blob->next == nullptr) {
+      std::string bytes(static_cast<const char*>(blob->data), blob->size);
+      internal::ZeroUnreferencedGlbBytes(&bytes);
+      std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+      out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+      out.close();
+      written = static_cast<bool>(out);
+    }
+  } else {
+    written = exporter.Export(&scene, options.format, temporary) == aiReturn_SUCCESS;
+  }
+  if (!written) {
     std::remove(temporary.c_str());
     throw InputError("mesh '" + path + "': cannot write as " + options.format + ": " +
                      exporter.GetErrorString());

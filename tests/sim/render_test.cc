@@ -6,130 +6,30 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
-#include <functional>
-#include <limits>
-#include <map>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
-#include "sim/render_primitives.h"
+#include "tests/sim/render_test_scenes.h"
 
 namespace handloop::sim {
 namespace {
 
-constexpr double kDepthTolerance = 0.05;  // mm
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
-
-struct TestMesh {
-  std::vector<Eigen::Vector3d> vertices;
-  std::vector<Eigen::Vector3i> triangles;
-  std::vector<std::uint8_t> labels;  // per vertex; empty = unlabelled
-};
-
-// A geodesic sphere: every icosahedron face cut into frequency^2 triangles, vertices
-// pushed onto the sphere. Shared edge vertices are found by their exact barycentric
-// key, so the mesh is watertight. 20 frequency^2 triangles, wound outward.
-TestMesh Icosphere(int frequency, double radius, const Eigen::Vector3d& center) {
-  const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
-  const std::array<Eigen::Vector3d, 12> corners = {Eigen::Vector3d(-1, phi, 0),
-                                                   {1, phi, 0},
-                                                   {-1, -phi, 0},
-                                                   {1, -phi, 0},
-                                                   {0, -1, phi},
-                                                   {0, 1, phi},
-                                                   {0, -1, -phi},
-                                                   {0, 1, -phi},
-                                                   {phi, 0, -1},
-                                                   {phi, 0, 1},
-                                                   {-phi, 0, -1},
-                                                   {-phi, 0, 1}};
-  const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                            {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                            {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                            {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  TestMesh mesh;
-  std::map<std::array<int, 6>, int> index_of;  // (corner, weight) pairs sorted by corner
-  const auto vertex = [&](const int face[3], int i, int j) {
-    std::array<std::pair<int, int>, 3> terms = {
-        {{face[0], frequency - i - j}, {face[1], i}, {face[2], j}}};
-    std::sort(terms.begin(), terms.end());
-    std::array<int, 6> key;
-    key.fill(-1);
-    Eigen::Vector3d point = Eigen::Vector3d::Zero();
-    int slot = 0;
-    for (const auto& [corner, weight] : terms) {
-      if (weight == 0) continue;
-      key[slot++] = corner;
-      key[slot++] = weight;
-      point += weight * corners[corner];
-    }
-    const auto [it, inserted] = index_of.emplace(key, static_cast<int>(mesh.vertices.size()));
-    if (inserted) mesh.vertices.push_back(center + radius * point.normalized());
-    return it->second;
-  };
-  for (const auto& face : faces) {
-    for (int i = 0; i < frequency; ++i) {
-      for (int j = 0; i + j < frequency; ++j) {
-        mesh.triangles.emplace_back(vertex(face, i, j), vertex(face, i + 1, j),
-                                    vertex(face, i, j + 1));
-        if (i + j + 1 < frequency) {
-          mesh.triangles.emplace_back(vertex(face, i + 1, j), vertex(face, i + 1, j + 1),
-                                      vertex(face, i, j + 1));
-        }
-      }
-    }
-  }
-  return mesh;
-}
-
-// A rectangle 2 half_width x 2 half_height in the plane through `center` with normal
-// `normal`, as two triangles. Returns the in-plane axes through `axis_u`, `axis_v`.
-TestMesh PlaneQuad(const Eigen::Vector3d& center, const Eigen::Vector3d& normal, double half_width,
-                   double half_height, Eigen::Vector3d* axis_u, Eigen::Vector3d* axis_v) {
-  const Eigen::Vector3d n = normal.normalized();
-  *axis_u = n.cross(Eigen::Vector3d::UnitY()).normalized();
-  *axis_v = n.cross(*axis_u);
-  TestMesh mesh;
-  for (const auto& [su, sv] : {std::pair{-1, -1}, {1, -1}, {1, 1}, {-1, 1}}) {
-    mesh.vertices.push_back(center + su * half_width * *axis_u + sv * half_height * *axis_v);
-  }
-  mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
-  return mesh;
-}
-
-void WriteVertices(const std::vector<Eigen::Vector3d>& vertices, DepthRenderer* renderer) {
-  float* out = renderer->MutableVertices();
-  for (size_t i = 0; i < vertices.size(); ++i) {
-    for (int axis = 0; axis < 3; ++axis) out[3 * i + axis] = static_cast<float>(vertices[i][axis]);
-  }
-  renderer->CommitVertices();
-}
-
-std::unique_ptr<DepthRenderer> MakeRenderer(const CameraIntrinsics& intrinsics,
-                                            const TestMesh& mesh, int threads = 1) {
-  auto renderer = std::make_unique<DepthRenderer>(
-      intrinsics, mesh.triangles, static_cast<int>(mesh.vertices.size()), mesh.labels, threads);
-  WriteVertices(mesh.vertices, renderer.get());
-  return renderer;
-}
-
-constexpr RenderOutputs kAllOutputs{true, true, true, true};
-
-// Ray parameter (= z) of the first hit of the ray along `direction` with a sphere,
-// by the geometric construction (not the renderer's quadratic); +inf on a miss.
-// `gap` receives radius^2 minus the squared distance of the centre from the ray.
-double SphereDepth(const Eigen::Vector3d& direction, const Eigen::Vector3d& center, double radius,
-                   double* gap = nullptr) {
-  const Eigen::Vector3d unit = direction.normalized();
-  const double along = unit.dot(center);
-  const double off_axis2 = center.squaredNorm() - along * along;
-  const double remaining = radius * radius - off_axis2;
-  if (gap) *gap = remaining;
-  if (remaining < 0.0) return kInfinity;
-  return (along - std::sqrt(remaining)) * unit.z();
-}
+using testing::Icosphere;
+using testing::kAllOutputs;
+using testing::kDepthTolerance;
+using testing::kInfinity;
+using testing::kTiltedPlaneNormal;
+using testing::kTiltedPlanePoint;
+using testing::MakeRenderer;
+using testing::PlaneDepth;
+using testing::PlaneQuad;
+using testing::SphereDepth;
+using testing::TestMesh;
+using testing::WriteVertices;
 
 bool BitwiseEqual(const cv::Mat& a, const cv::Mat& b) {
   if (a.rows != b.rows || a.cols != b.cols || a.type() != b.type()) return false;
@@ -147,13 +47,6 @@ void ExpectFramesBitwiseEqual(const RenderedFrame& a, const RenderedFrame& b) {
   EXPECT_TRUE(BitwiseEqual(a.object_ids, b.object_ids));
   EXPECT_TRUE(BitwiseEqual(a.normals, b.normals));
   EXPECT_TRUE(BitwiseEqual(a.incidence, b.incidence));
-}
-
-const Eigen::Vector3d kTiltedPlanePoint(10.0, -5.0, 600.0);
-const Eigen::Vector3d kTiltedPlaneNormal = Eigen::Vector3d(0.25, -0.15, 1.0).normalized();
-
-double PlaneDepth(const Eigen::Vector3d& direction) {
-  return kTiltedPlaneNormal.dot(kTiltedPlanePoint) / kTiltedPlaneNormal.dot(direction);
 }
 
 // The tilted quad seen through `intrinsics`: hits match the ray-plane depth, pixels
@@ -226,65 +119,6 @@ TEST(Render, CustomIntrinsicsAreHonoured) {
   EXPECT_GT(frame.depth_mm.at<float>(v, u + radius_pixels - 3), 0.f);
 }
 
-TEST(Render, PlanePrimitiveMatchesRayPlaneDepth) {
-  const CameraIntrinsics intrinsics;
-  DepthRenderer renderer(intrinsics, {}, 0, {});
-  Primitive plane;
-  plane.type = Primitive::Type::kPlane;
-  plane.center = kTiltedPlanePoint;
-  plane.normal = 3.0 * kTiltedPlaneNormal;  // any length
-  plane.object_id = kObjectBackground;
-  renderer.SetPrimitives({plane});
-  RenderedFrame frame;
-  renderer.Render(kAllOutputs, &frame);
-  for (int v = 0; v < intrinsics.height; ++v) {
-    for (int u = 0; u < intrinsics.width; ++u) {
-      ASSERT_NEAR(frame.depth_mm.at<float>(v, u), PlaneDepth(intrinsics.RayDirection(u, v)),
-                  kDepthTolerance);
-    }
-  }
-  EXPECT_EQ(cv::countNonZero(frame.object_ids == kObjectBackground),
-            intrinsics.width * intrinsics.height);
-  EXPECT_EQ(cv::countNonZero(frame.labels), 0);
-  EXPECT_EQ(renderer.stats().rays_cast, 0);  // primitives are not ray cast
-  EXPECT_EQ(renderer.stats().primitive_hits, intrinsics.width * intrinsics.height);
-}
-
-TEST(Render, SpherePrimitiveMatchesClosedForm) {
-  const CameraIntrinsics intrinsics;
-  const Eigen::Vector3d center(25.0, -15.0, 420.0);
-  const double radius = 60.0;
-  DepthRenderer renderer(intrinsics, {}, 0, {});
-  Primitive sphere;
-  sphere.center = center;
-  sphere.radius = radius;
-  renderer.SetPrimitives({sphere});
-  RenderedFrame frame;
-  renderer.Render(kAllOutputs, &frame);
-  int hits = 0, skipped = 0;
-  for (int v = 0; v < intrinsics.height; ++v) {
-    for (int u = 0; u < intrinsics.width; ++u) {
-      double gap = 0.0;
-      const double z = SphereDepth(intrinsics.RayDirection(u, v), center, radius, &gap);
-      const float depth = frame.depth_mm.at<float>(v, u);
-      // Both sides decide the silhouette at the pixel centre in double precision;
-      // only rays within rounding of tangent (|gap| ~ 1e-9 mm^2) could disagree.
-      if (std::abs(gap) < 1e-6) {
-        ++skipped;
-      } else if (gap > 0.0) {
-        ++hits;
-        ASSERT_NEAR(depth, z, kDepthTolerance) << "pixel " << u << "," << v;
-        EXPECT_EQ(frame.object_ids.at<std::uint8_t>(v, u), kObjectOccluder);
-      } else {
-        ASSERT_EQ(depth, 0.f) << "pixel " << u << "," << v;
-      }
-    }
-  }
-  EXPECT_EQ(skipped, 0);
-  EXPECT_GT(hits, 3000);  // ~pi (60 * 224.5 / 420)^2 = 3300 pixels
-  EXPECT_EQ(renderer.stats().primitive_hits, hits);
-}
-
 TEST(Render, IcosphereMeshStaysWithinItsChordErrorOfTheSphere) {
   const CameraIntrinsics intrinsics;
   const Eigen::Vector3d center(-10.0, 8.0, 450.0);
@@ -325,85 +159,6 @@ TEST(Render, IcosphereMeshStaysWithinItsChordErrorOfTheSphere) {
     }
   }
   EXPECT_GT(checked, 2500);
-}
-
-TEST(Render, BoxAndCapsuleMatchClosedFormsAndNearerWins) {
-  const CameraIntrinsics intrinsics;
-  const double angle = 0.4;
-  Primitive box;
-  box.type = Primitive::Type::kBox;
-  box.center = {0.0, 0.0, 500.0};
-  box.half_extents = {80.0, 60.0, 20.0};
-  box.rotation = Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitY()).toRotationMatrix();
-  box.object_id = kObjectOccluder;
-  Primitive capsule;
-  capsule.type = Primitive::Type::kCapsule;
-  capsule.center = {-60.0, -90.0, 400.0};
-  capsule.end = {60.0, -90.0, 400.0};
-  capsule.radius = 15.0;
-  capsule.object_id = kObjectOccluder + 1;
-  Primitive ball;
-  ball.center = {0.0, 0.0, 420.0};
-  ball.radius = 20.0;
-  ball.object_id = kObjectOccluder + 2;
-  DepthRenderer renderer(intrinsics, {}, 0, {});
-  renderer.SetPrimitives({box, capsule, ball});
-  RenderedFrame frame;
-  renderer.Render(kAllOutputs, &frame);
-  const int cu = static_cast<int>(intrinsics.cx), cv = static_cast<int>(intrinsics.cy);
-  const auto depth = [&](int u, int v) { return frame.depth_mm.at<float>(v, u); };
-  const auto id = [&](int u, int v) { return frame.object_ids.at<std::uint8_t>(v, u); };
-
-  // The ball in front of the box hides the box's centre.
-  EXPECT_NEAR(depth(cu, cv), 400.0, kDepthTolerance);
-  EXPECT_EQ(id(cu, cv), kObjectOccluder + 2);
-  // Every ray of the centre column that meets the box's front face (normal
-  // R e_z = (sin a, 0, cos a)) does so at z = c_z - h_z / cos a.
-  for (int v : {cv - 20, cv + 20}) {
-    EXPECT_NEAR(depth(cu, v), 500.0 - 20.0 / std::cos(angle), kDepthTolerance) << v;
-    EXPECT_EQ(id(cu, v), kObjectOccluder);
-  }
-  // Past the box's rotated edge: nothing.
-  EXPECT_EQ(depth(cu + 100, cv), 0.f);
-
-  // Capsule body, centre column: the ray (0, t dy, t) is 15 mm from the axis line
-  // y = -90, z = 400 where (t dy + 90)^2 + (t - 400)^2 = 15^2.
-  const int v_body = 68;
-  const double dy = intrinsics.RayDirection(cu, v_body).y();
-  const double a = dy * dy + 1.0, b = 90.0 * dy - 400.0, c = 90.0 * 90.0 + 400.0 * 400.0 - 225.0;
-  const double body_z = (-b - std::sqrt(b * b - a * c)) / a;
-  EXPECT_NEAR(depth(cu, v_body), body_z, kDepthTolerance);
-  EXPECT_EQ(id(cu, v_body), kObjectOccluder + 1);
-  // Beyond the segment's end only the end cap is hit.
-  const Eigen::Vector2d beyond_end = intrinsics.Project({70.0, -90.0, 390.0});
-  const int u_cap = static_cast<int>(std::lround(beyond_end.x()));
-  const int v_cap = static_cast<int>(std::lround(beyond_end.y()));
-  const double cap_z = SphereDepth(intrinsics.RayDirection(u_cap, v_cap), capsule.end, 15.0);
-  ASSERT_LT(cap_z, kInfinity);
-  EXPECT_NEAR(depth(u_cap, v_cap), cap_z, kDepthTolerance);
-  EXPECT_EQ(id(u_cap, v_cap), kObjectOccluder + 1);
-
-  // Mesh against primitives: a quad at z = 450 covering the centre is nearer than
-  // the box but behind the ball; a background plane at 800 fills the rest.
-  Eigen::Vector3d axis_u, axis_v;
-  const TestMesh quad =
-      PlaneQuad({0.0, 0.0, 450.0}, Eigen::Vector3d::UnitZ(), 30.0, 30.0, &axis_u, &axis_v);
-  auto with_mesh = MakeRenderer(intrinsics, quad);
-  Primitive background;
-  background.type = Primitive::Type::kPlane;
-  background.center = {0.0, 0.0, 800.0};
-  background.normal = Eigen::Vector3d::UnitZ();
-  background.object_id = kObjectBackground;
-  with_mesh->SetPrimitives({box, capsule, ball, background});
-  with_mesh->Render(kAllOutputs, &frame);
-  EXPECT_EQ(id(cu, cv), kObjectOccluder + 2);  // ball (400) before the quad (450)
-  EXPECT_NEAR(depth(cu, cv), 400.0, kDepthTolerance);
-  const int v_in = cv + 14;  // y = 14 / 230.5 * 450 = 27 mm: inside the quad, outside the ball
-  EXPECT_EQ(id(cu, v_in), kObjectHand);
-  EXPECT_NEAR(depth(cu, v_in), 450.0, kDepthTolerance);
-  EXPECT_EQ(id(cu, cv + 20), kObjectOccluder);  // box (~521) past the quad's edge
-  EXPECT_EQ(id(5, 5), kObjectBackground);
-  EXPECT_NEAR(depth(5, 5), 800.0, kDepthTolerance);
 }
 
 TEST(Render, LabelsFollowTheDominantVertex) {
@@ -649,26 +404,6 @@ TEST(Render, BitwiseDeterministicAcrossRunsAndThreadCounts) {
   }
 }
 
-TEST(Render, CastsOnlyRaysThatCanHit) {
-  const CameraIntrinsics intrinsics;
-  const int pixels = intrinsics.width * intrinsics.height;
-  auto renderer = MakeRenderer(intrinsics, Icosphere(8, 20.0, {30.0, -20.0, 500.0}));
-  RenderedFrame frame;
-  renderer->Render(RenderOutputs{}, &frame);
-  const RenderStats& stats = renderer->stats();
-  EXPECT_GT(stats.hand_hits, 200);  // ~pi (20 * 224.5 / 500)^2 = 254 pixels
-  EXPECT_EQ(stats.hand_hits, cv::countNonZero(frame.depth_mm));
-  EXPECT_GE(stats.rays_cast, stats.hand_hits);
-  // The projected box of the sphere's bounds: about 20 x 20 pixels.
-  EXPECT_LT(stats.rays_cast, pixels / 100);
-
-  // Behind the camera: nothing is traced at all.
-  auto behind = MakeRenderer(intrinsics, Icosphere(8, 20.0, {0.0, 0.0, -100.0}));
-  behind->Render(RenderOutputs{}, &frame);
-  EXPECT_EQ(behind->stats().rays_cast, 0);
-  EXPECT_EQ(cv::countNonZero(frame.depth_mm), 0);
-}
-
 TEST(Render, ReusesBuffersAndReleasesUnrequestedImages) {
   const CameraIntrinsics intrinsics;
   auto renderer = MakeRenderer(intrinsics, Icosphere(8, 40.0, {0.0, 0.0, 400.0}));
@@ -727,133 +462,6 @@ TEST(Render, RejectsBadInput) {
   Primitive unnamed;
   unnamed.object_id = kObjectNone;
   EXPECT_THROW(renderer.SetPrimitives({unnamed}), std::invalid_argument);
-}
-
-TEST(RenderPrimitives, ProjectedBoundsHandleTheCameraPlane) {
-  const CameraIntrinsics intrinsics;
-  using internal::ProjectedBounds;
-  const internal::PixelRect in_front =
-      ProjectedBounds(intrinsics, {-10.0, -10.0, 390.0}, {10.0, 10.0, 410.0});
-  // x: 160 +- 224.502 * 10 / 390 = 160 +- 5.76 -> pixels 155..165.
-  EXPECT_EQ(in_front.x0, 155);
-  EXPECT_EQ(in_front.x1, 166);
-  EXPECT_EQ(in_front.y0, 115);
-  EXPECT_EQ(in_front.y1, 126);
-  const internal::PixelRect straddling =
-      ProjectedBounds(intrinsics, {-10.0, -10.0, -5.0}, {10.0, 10.0, 10.0});
-  EXPECT_EQ(straddling.x1 - straddling.x0, intrinsics.width);
-  EXPECT_EQ(straddling.y1 - straddling.y0, intrinsics.height);
-  EXPECT_TRUE(ProjectedBounds(intrinsics, {-10.0, -10.0, -50.0}, {10.0, 10.0, -1.0}).Empty());
-  EXPECT_TRUE(ProjectedBounds(intrinsics, {1.0, 0.0, 10.0}, {0.0, 1.0, 20.0}).Empty());
-  EXPECT_TRUE(ProjectedBounds(intrinsics, {5000.0, -10.0, 100.0}, {5100.0, 10.0, 110.0}).Empty());
-}
-
-TEST(Render, MeshCrossingTheCameraPlaneStillRendersItsVisiblePart) {
-  // A floor y = 100 from z = -100 (behind the camera) to z = 900: its projection is
-  // unbounded, so the renderer must fall back to tracing the whole image.
-  const CameraIntrinsics intrinsics;
-  TestMesh floor;
-  floor.vertices = {{-300.0, 100.0, -100.0},
-                    {300.0, 100.0, -100.0},
-                    {300.0, 100.0, 900.0},
-                    {-300.0, 100.0, 900.0}};
-  floor.triangles = {{0, 1, 2}, {0, 2, 3}};
-  auto renderer = MakeRenderer(intrinsics, floor);
-  RenderedFrame frame;
-  renderer->Render(RenderOutputs{}, &frame);
-  int hits = 0;
-  for (int v = 0; v < intrinsics.height; ++v) {
-    for (int u = 0; u < intrinsics.width; ++u) {
-      const Eigen::Vector3d direction = intrinsics.RayDirection(u, v);
-      const float depth = frame.depth_mm.at<float>(v, u);
-      const double z = direction.y() > 0.0 ? 100.0 / direction.y() : kInfinity;
-      if (z < 899.0 && std::abs(z * direction.x()) < 299.0) {
-        ++hits;
-        ASSERT_NEAR(depth, z, kDepthTolerance) << "pixel " << u << "," << v;
-      } else if (z > 901.0 || std::abs(z * direction.x()) > 301.0) {
-        ASSERT_EQ(depth, 0.f) << "pixel " << u << "," << v;
-      }
-    }
-  }
-  EXPECT_GT(hits, 10000);
-}
-
-TEST(RenderPrimitives, TileCoverageHoldsTheSilhouetteAndLittleMore) {
-  const CameraIntrinsics intrinsics;
-  const Eigen::Vector3d center(-40.0, 25.0, 400.0);
-  const double radius = 50.0;
-  const TestMesh mesh = Icosphere(12, radius, center);
-  std::vector<unsigned> indices;
-  for (const Eigen::Vector3i& t : mesh.triangles) {
-    for (int k = 0; k < 3; ++k) indices.push_back(static_cast<unsigned>(t[k]));
-  }
-  std::vector<float> xyz;
-  for (const Eigen::Vector3d& p : mesh.vertices) {
-    for (int k = 0; k < 3; ++k) xyz.push_back(static_cast<float>(p[k]));
-  }
-  internal::TileCoverage coverage(intrinsics, 4, 2, indices,
-                                  static_cast<int>(mesh.vertices.size()));
-  EXPECT_LT(coverage.num_patches(), static_cast<int>(mesh.triangles.size()) / 8);
-  ASSERT_TRUE(coverage.MarkMesh(xyz.data()));
-  int silhouette_tiles = 0, covered_tiles = 0;
-  for (int ty = 0; ty < intrinsics.height / 2; ++ty) {
-    for (int tx = 0; tx < intrinsics.width / 4; ++tx) {
-      bool in_silhouette = false;
-      for (int v = 2 * ty; v < 2 * ty + 2; ++v) {
-        for (int u = 4 * tx; u < 4 * tx + 4; ++u) {
-          in_silhouette |= SphereDepth(intrinsics.RayDirection(u, v), center, radius) < kInfinity;
-        }
-      }
-      silhouette_tiles += in_silhouette;
-      covered_tiles += coverage.Covered(tx, ty);
-      // The mesh covers the ball of radius - 1 mm (its chord error is ~0.1 mm), so a
-      // tile whose centre ray meets that ball holds hit pixels and must be covered.
-      const Eigen::Vector3d tile_centre = intrinsics.RayDirection(4 * tx + 1.5, 2 * ty + 0.5);
-      if (SphereDepth(tile_centre, center, radius - 1.0) < kInfinity) {
-        EXPECT_TRUE(coverage.Covered(tx, ty)) << tx << "," << ty;
-      }
-    }
-  }
-  ASSERT_GT(silhouette_tiles, 100);
-  // Patches over-cover by about a patch along the silhouette only.
-  EXPECT_LT(covered_tiles, 1.5 * silhouette_tiles);
-  const internal::PixelRect& bounds = coverage.bounds();
-  EXPECT_FALSE(bounds.Empty());
-  EXPECT_EQ(bounds.x0 % 4, 0);
-  EXPECT_EQ(bounds.y0 % 2, 0);
-
-  // A vertex at the camera plane cannot be projected: the caller must fall back.
-  xyz[2] = 0.f;
-  EXPECT_FALSE(coverage.MarkMesh(xyz.data()));
-}
-
-TEST(RenderPrimitives, CameraInsideAShapeSeesItsInside) {
-  const Eigen::Vector3d forward(0.0, 0.0, 1.0);
-  Primitive sphere;
-  sphere.center = {0.0, 0.0, 10.0};
-  sphere.radius = 50.0;
-  EXPECT_NEAR(internal::PreparedPrimitive(sphere).Intersect(forward), 60.0, 1e-9);
-  Primitive box;
-  box.type = Primitive::Type::kBox;
-  box.half_extents = {10.0, 10.0, 30.0};
-  EXPECT_NEAR(internal::PreparedPrimitive(box).Intersect(forward), 30.0, 1e-9);
-  Primitive capsule;
-  capsule.type = Primitive::Type::kCapsule;
-  capsule.center = {0.0, 0.0, -20.0};
-  capsule.end = {0.0, 0.0, 20.0};
-  capsule.radius = 5.0;
-  const internal::PreparedPrimitive prepared(capsule);
-  EXPECT_NEAR(prepared.Intersect(forward), 25.0, 1e-9);
-  EXPECT_NEAR(prepared.Intersect({1.0, 0.0, 1.0}), 5.0, 1e-9);  // exits the body at x = 5
-  // Behind the camera: no hit.
-  Primitive behind;
-  behind.center = {0.0, 0.0, -100.0};
-  behind.radius = 10.0;
-  EXPECT_EQ(internal::PreparedPrimitive(behind).Intersect(forward), kInfinity);
-  // Normals face the camera, also from inside.
-  const Eigen::Vector3d normal =
-      internal::PreparedPrimitive(sphere).Normal(60.0 * forward, forward);
-  EXPECT_NEAR(normal.z(), -1.0, 1e-12);
 }
 
 }  // namespace

@@ -68,6 +68,21 @@ TEST(RigIo, OurGlbRoundTrips) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/hand.glb.partial"));
 }
 
+TEST(RigIo, SavingIsAPureFunctionOfTheMesh) {
+  const std::string dir = testing::FreshTempDir("rig_pure");
+  const HandMesh mesh = testing::MakeBoxHand();
+  SaveHandMesh(mesh, Side::kRight, dir + "/a.glb");
+  // Dirty the heap between the two writes: the exporter's gaps must not show it.
+  std::vector<std::string> junk(200, std::string(4096, '\x5a'));
+  junk.clear();
+  SaveHandMesh(mesh, Side::kRight, dir + "/b.glb");
+  std::ifstream a(dir + "/a.glb", std::ios::binary), b(dir + "/b.glb", std::ios::binary);
+  const std::string bytes_a((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>());
+  const std::string bytes_b((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+  EXPECT_GT(bytes_a.size(), 1000u);
+  EXPECT_TRUE(bytes_a == bytes_b);
+}
+
 TEST(RigIo, SideIsKeptInTheFile) {
   const std::string dir = testing::FreshTempDir("rig_side");
   HandMesh mesh = testing::MakeBoxHand();

@@ -1,0 +1,56 @@
+#include "sim/internal/glb_bytes.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+
+namespace handloop::sim::internal {
+namespace {
+
+void AppendU32(std::uint32_t value, std::string* bytes) {
+  char raw[4];
+  std::memcpy(raw, &value, 4);
+  bytes->append(raw, 4);
+}
+
+// A GLB whose BIN chunk has views over [0, 8) and [12, 16); bytes 8-11 and 16-19 are
+// covered by no view and hold junk.
+std::string MakeGlb() {
+  std::string json = R"({"bufferViews":[{"buffer":0,"byteLength":8},)"
+                     R"({"buffer":0,"byteOffset":12,"byteLength":4}]})";
+  while (json.size() % 4 != 0) json += ' ';
+  const std::string bin = "AAAAAAAAjunkBBBBjunk";
+  std::string glb = "glTF";
+  AppendU32(2, &glb);
+  AppendU32(static_cast<std::uint32_t>(12 + 8 + json.size() + 8 + bin.size()), &glb);
+  AppendU32(static_cast<std::uint32_t>(json.size()), &glb);
+  glb += "JSON";
+  glb += json;
+  AppendU32(static_cast<std::uint32_t>(bin.size()), &glb);
+  glb.append("BIN\0", 4);
+  glb += bin;
+  return glb;
+}
+
+TEST(GlbBytes, ZeroesExactlyTheBytesNoBufferViewCovers) {
+  std::string glb = MakeGlb();
+  const std::string before = glb;
+  EXPECT_EQ(ZeroUnreferencedGlbBytes(&glb), 8u);
+  const size_t bin_start = glb.size() - 20;
+  EXPECT_EQ(glb.substr(0, bin_start), before.substr(0, bin_start));
+  EXPECT_EQ(glb.substr(bin_start), std::string("AAAAAAAA\0\0\0\0BBBB\0\0\0\0", 20));
+  EXPECT_EQ(ZeroUnreferencedGlbBytes(&glb), 0u);  // idempotent
+}
+
+TEST(GlbBytes, LeavesOtherDataAlone) {
+  for (std::string bytes : {std::string("not a glb at all, clearly"), MakeGlb().substr(0, 40),
+                            std::string()}) {
+    const std::string before = bytes;
+    EXPECT_EQ(ZeroUnreferencedGlbBytes(&bytes), 0u);
+    EXPECT_EQ(bytes, before);
+  }
+}
+
+}  // namespace
+}  // namespace handloop::sim::internal
