@@ -95,13 +95,16 @@ TEST(RigIo, SideIsKeptInTheFile) {
 TEST(RigIo, FlatWebXrRigWithoutTipsLoadsAndPoses) {
   const std::string dir = testing::FreshTempDir("rig_webxr");
   const HandMesh mesh = testing::MakeBoxHand();
-  for (const std::string format : {"glb2", "collada"}) {
+  // FBX as ASCII: assimp 5.2 cannot read back its own binary FBX ("block offset is
+  // out of range"); real binary FBX assets from other tools load through the same path.
+  for (const std::string format : {"glb2", "collada", "fbxa"}) {
     RigSaveOptions options;
     options.format = format;
     options.flat_hierarchy = true;
     options.tip_bones = false;
     options.bone_names = WebXrNames("");
-    const std::string path = dir + (format == "glb2" ? "/webxr.glb" : "/webxr.dae");
+    const std::string extension = format == "glb2" ? ".glb" : format == "collada" ? ".dae" : ".fbx";
+    const std::string path = dir + "/webxr" + extension;
     SaveHandMesh(mesh, Side::kRight, path, options);
     RigLoadReport report;
     const HandRig rig = LoadHandRig(path, {}, &report);
