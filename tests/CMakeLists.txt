@@ -24,7 +24,10 @@ target_compile_definitions(cli_test PRIVATE HANDLOOP_CLI="$<TARGET_FILE:handloop
 add_dependencies(cli_test handloop)
 gtest_discover_tests(cli_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-# find_package(handloop) from an installed tree, in a project of its own.
-add_test(NAME package_consumer
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(package_consumer PROPERTIES LABELS integration)
+# find_package(handloop) from an installed tree, in a project of its own. Not in a
+# sanitizer build: the consumer is built without the sanitizer runtime.
+if(NOT HANDLOOP_SANITIZE)
+  add_test(NAME package_consumer
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package/consumer_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(package_consumer PROPERTIES LABELS integration)
+endif()

@@ -17,9 +17,10 @@
 #include <utility>
 #include <vector>
 
-#include "sim/internal/hand_skin_weights.h"
 #include "sim/input_error.h"
+#include "sim/internal/hand_skin_weights.h"
 #include "sim/internal/signed_distance_hand.h"
+#include "tests/sim/mesh_test_geometry.h"
 
 namespace handloop::sim {
 namespace {
@@ -81,51 +82,12 @@ int NonManifoldEdges(const HandMesh& mesh) {
   return bad;
 }
 
-int ConnectedComponents(const HandMesh& mesh) {
-  std::vector<int> parent(mesh.vertices.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto find = [&parent](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (const Eigen::Vector3i& t : mesh.triangles) {
-    parent[find(t[0])] = find(t[1]);
-    parent[find(t[1])] = find(t[2]);
-  }
-  std::set<int> roots;
-  for (int v = 0; v < static_cast<int>(parent.size()); ++v) roots.insert(find(v));
-  return static_cast<int>(roots.size());
-}
-
-// Distance from a point to a triangle (Ericson, Real-Time Collision Detection 5.1.5).
-double PointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                             const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return (p - a).norm();
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return (p - b).norm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + ab * (d1 / (d1 - d3)))).norm();
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return (p - c).norm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + ac * (d2 / (d2 - d6)))).norm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    return (p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))))).norm();
-  }
-  const double denominator = 1.0 / (va + vb + vc);
-  return (p - (a + ab * (vb * denominator) + ac * (vc * denominator))).norm();
-}
-
 double DistanceToSurface(const HandMesh& mesh, const Eigen::Vector3d& point) {
   double nearest = std::numeric_limits<double>::infinity();
   for (const Eigen::Vector3i& t : mesh.triangles) {
-    nearest = std::min(nearest, PointTriangleDistance(point, Corner(mesh, t, 0), Corner(mesh, t, 1),
-                                                      Corner(mesh, t, 2)));
+    nearest =
+        std::min(nearest, testing::PointTriangleDistance(point, Corner(mesh, t, 0),
+                                                         Corner(mesh, t, 1), Corner(mesh, t, 2)));
   }
   return nearest;
 }
@@ -143,7 +105,7 @@ TEST(MeshGenerator, IsAClosedManifoldWithOutwardWindingAndNoDegenerateTriangles)
   // One piece, too: a finger cut off by a too coarse grid would be a second piece.
   for (const GeneratedHand& hand : Hands()) {
     EXPECT_EQ(NonManifoldEdges(hand.mesh), 0) << hand.name;
-    EXPECT_EQ(ConnectedComponents(hand.mesh), 1) << hand.name;
+    EXPECT_EQ(testing::ConnectedComponents(hand.mesh), 1) << hand.name;
     EXPECT_GT(SignedVolume(hand.mesh), 0.0) << hand.name;
     std::vector<bool> used(hand.mesh.vertices.size(), false);
     double smallest_area = std::numeric_limits<double>::infinity();
@@ -194,7 +156,7 @@ TEST(MeshGenerator, HasTheTriangleCountAskedForWhateverTheShape) {
     EXPECT_LE(mesh.triangles.size(), static_cast<size_t>(shape.triangles)) << name;
     EXPECT_GE(mesh.triangles.size(), static_cast<size_t>(0.97 * shape.triangles)) << name;
     EXPECT_EQ(NonManifoldEdges(mesh), 0) << name;
-    EXPECT_EQ(ConnectedComponents(mesh), 1) << name;
+    EXPECT_EQ(testing::ConnectedComponents(mesh), 1) << name;
     EXPECT_GT(SignedVolume(mesh), 0.0) << name;
     for (int finger = 0; finger < kNumFingers; ++finger) {
       const int tip = FingerFirstJoint(finger) + 3;
@@ -247,7 +209,8 @@ TEST(MeshGenerator, SkinsEveryVertexFromTheField) {
     const internal::SignedDistanceHand field(hand.shape);
     ASSERT_EQ(hand.mesh.skin.size(), hand.mesh.vertices.size()) << hand.name;
     for (size_t i = 0; i < hand.mesh.vertices.size(); ++i) {
-      const SkinInfluences expected = internal::SkinInfluencesAt(field, hand.mesh.vertices[i].cast<double>());
+      const SkinInfluences expected =
+          internal::SkinInfluencesAt(field, hand.mesh.vertices[i].cast<double>());
       ASSERT_EQ(hand.mesh.skin[i].joints, expected.joints) << hand.name;
       ASSERT_EQ(hand.mesh.skin[i].weights, expected.weights) << hand.name;
     }

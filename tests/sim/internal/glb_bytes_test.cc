@@ -44,8 +44,8 @@ TEST(GlbBytes, ZeroesExactlyTheBytesNoBufferViewCovers) {
 }
 
 TEST(GlbBytes, LeavesOtherDataAlone) {
-  for (std::string bytes : {std::string("not a glb at all, clearly"), MakeGlb().substr(0, 40),
-                            std::string()}) {
+  for (std::string bytes :
+       {std::string("not a glb at all, clearly"), MakeGlb().substr(0, 40), std::string()}) {
     const std::string before = bytes;
     EXPECT_EQ(ZeroUnreferencedGlbBytes(&bytes), 0u);
     EXPECT_EQ(bytes, before);

@@ -16,6 +16,8 @@
 #include <utility>
 #include <vector>
 
+#include "tests/sim/mesh_test_geometry.h"
+
 namespace handloop::sim::internal {
 namespace {
 
@@ -202,22 +204,6 @@ int EulerCharacteristic(const TriangleMesh& mesh) {
          static_cast<int>(mesh.triangles.size());
 }
 
-int ConnectedComponents(const TriangleMesh& mesh) {
-  std::vector<int> parent(mesh.vertices.size());
-  std::iota(parent.begin(), parent.end(), 0);
-  const auto find = [&parent](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (const Eigen::Vector3i& t : mesh.triangles) {
-    parent[find(t[0])] = find(t[1]);
-    parent[find(t[1])] = find(t[2]);
-  }
-  std::set<int> roots;
-  for (int v = 0; v < static_cast<int>(parent.size()); ++v) roots.insert(find(v));
-  return static_cast<int>(roots.size());
-}
-
 bool BitwiseEqual(const TriangleMesh& a, const TriangleMesh& b) {
   return a.vertices.size() == b.vertices.size() && a.triangles.size() == b.triangles.size() &&
          std::memcmp(a.vertices.data(), b.vertices.data(),
@@ -272,7 +258,7 @@ TEST(MeshSimplifier, KeepsASphereClosedOrientedAndWithoutDegenerateTriangles) {
   const TriangleMesh simplified = SimplifyMesh(Sphere(), 2000);
   EXPECT_EQ(TopologyDefects(simplified), 0);
   EXPECT_EQ(EulerCharacteristic(simplified), 2);
-  EXPECT_EQ(ConnectedComponents(simplified), 1);
+  EXPECT_EQ(testing::ConnectedComponents(simplified), 1);
   // The contract: no triangle below a thousandth of the input's mean area. The sphere
   // does far better; every triangle still faces outward.
   const double min_area = 1e-3 * MeanArea(Sphere());
@@ -322,7 +308,7 @@ TEST(MeshSimplifier, KeepsTheTopologyAndShapeOfATorus) {
   EXPECT_EQ(static_cast<int>(simplified.triangles.size()), 1500);
   EXPECT_EQ(TopologyDefects(simplified), 0);
   EXPECT_EQ(EulerCharacteristic(simplified), 0);
-  EXPECT_EQ(ConnectedComponents(simplified), 1);
+  EXPECT_EQ(testing::ConnectedComponents(simplified), 1);
   EXPECT_NEAR(Volume(simplified) / Volume(torus), 1.0, 0.01);
   double farthest = 0.0;
   for (const Eigen::Vector3f& v : simplified.vertices) {
@@ -399,7 +385,7 @@ TEST(MeshSimplifier, SimplifiedAsFarAsItGoesATorusStaysATorus) {
   EXPECT_LT(simplified.triangles.size(), 200u);
   EXPECT_EQ(TopologyDefects(simplified), 0);
   EXPECT_EQ(EulerCharacteristic(simplified), 0);
-  EXPECT_EQ(ConnectedComponents(simplified), 1);
+  EXPECT_EQ(testing::ConnectedComponents(simplified), 1);
 }
 
 TEST(MeshSimplifier, SimplifiesEveryPieceOfAMeshOfSeveral) {
@@ -413,7 +399,7 @@ TEST(MeshSimplifier, SimplifiesEveryPieceOfAMeshOfSeveral) {
   const TriangleMesh simplified = SimplifyMesh(pair, 400);
   EXPECT_EQ(simplified.triangles.size(), 400u);
   EXPECT_EQ(TopologyDefects(simplified), 0);
-  EXPECT_EQ(ConnectedComponents(simplified), 2);
+  EXPECT_EQ(testing::ConnectedComponents(simplified), 2);
   EXPECT_EQ(EulerCharacteristic(simplified), 4);
 }
 

@@ -11,6 +11,7 @@
 
 #include "sim/internal/hand_skin_weights.h"
 #include "sim/mesh_generator.h"
+#include "tests/sim/mesh_test_geometry.h"
 
 namespace handloop::sim::internal {
 namespace {
@@ -91,30 +92,6 @@ TEST(SignedDistanceHand, BoundsHoldTheWholeSurface) {
   }
 }
 
-// Distance from a point to a triangle (Ericson, Real-Time Collision Detection 5.1.5).
-double PointTriangleDistance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                             const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return (p - a).norm();
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return (p - b).norm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + ab * (d1 / (d1 - d3)))).norm();
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return (p - c).norm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + ac * (d2 / (d2 - d6)))).norm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    return (p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))))).norm();
-  }
-  const double denominator = 1.0 / (va + vb + vc);
-  return (p - (a + ab * (vb * denominator) + ac * (vc * denominator))).norm();
-}
-
 TEST(SignedDistanceHand, OverstatesNoDistanceByMoreThanTheSamplerAllows) {
   // The isosurface sampler gives a whole block of the grid its centre's value when the
   // field there exceeds 1.5 times the block's half-diagonal, which keeps the surface
@@ -138,8 +115,8 @@ TEST(SignedDistanceHand, OverstatesNoDistanceByMoreThanTheSamplerAllows) {
       ++checked;
       double distance = std::numeric_limits<double>::infinity();
       for (const Eigen::Vector3i& t : mesh.triangles) {
-        distance =
-            std::min(distance, PointTriangleDistance(point, mesh.vertices[t[0]].cast<double>(),
+        distance = std::min(
+            distance, testing::PointTriangleDistance(point, mesh.vertices[t[0]].cast<double>(),
                                                      mesh.vertices[t[1]].cast<double>(),
                                                      mesh.vertices[t[2]].cast<double>()));
       }

@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# Builds every test with AddressSanitizer, UndefinedBehaviorSanitizer and
+# LeakSanitizer into build-sanitize/ and runs them; any report fails the run.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash ci/setup.sh
+cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDLOOP_SANITIZE=ON \
+  -DHANDLOOP_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build-sanitize --parallel "$(nproc)"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir build-sanitize --output-on-failure --parallel "$(nproc)"
