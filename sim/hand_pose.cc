@@ -117,17 +117,22 @@ std::map<std::string, PoseDegrees, std::less<>> MakeNamedPoses() {
   AddFoldedThumb(&fist);
   poses["fist"] = fist;
 
+  // Pointing: the index out, the thumb relaxed beside the hand (count_1 folds it).
   PoseDegrees point;
   for (const char* finger : {"middle", "ring", "pinky"}) AddCurledFinger(finger, &point);
-  AddFoldedThumb(&point);
   point["index_mcp_flex"] = 5;
+  point["thumb_cmc_flex"] = 15;
+  point["thumb_cmc_abd"] = 15;
+  point["thumb_mcp_flex"] = 10;
+  point["thumb_ip_flex"] = 10;
   poses["point"] = point;
 
-  // Thumb tip meets index tip; the other fingers stay relaxed.
-  poses["pinch"] = {{"thumb_cmc_flex", 22}, {"thumb_cmc_abd", 40},   {"thumb_mcp_flex", 18},
-                    {"thumb_ip_flex", 20},  {"index_mcp_flex", 38},  {"index_pip_flex", 48},
-                    {"index_dip_flex", 25}, {"middle_mcp_flex", 20}, {"middle_pip_flex", 25},
-                    {"ring_mcp_flex", 22},  {"ring_pip_flex", 28},   {"pinky_mcp_flex", 25},
+  // Thumb tip meets index tip (tip joints 8 mm apart on the default hand: the pads
+  // touch; found by a small search over these seven angles); the other fingers relax.
+  poses["pinch"] = {{"thumb_cmc_flex", 30}, {"thumb_cmc_abd", 18}, {"thumb_mcp_flex", 13},
+                    {"thumb_ip_flex", 5},   {"index_mcp_flex", 50}, {"index_pip_flex", 40},
+                    {"index_dip_flex", 22}, {"middle_mcp_flex", 20}, {"middle_pip_flex", 25},
+                    {"ring_mcp_flex", 22},  {"ring_pip_flex", 28},  {"pinky_mcp_flex", 25},
                     {"pinky_pip_flex", 30}};
 
   PoseDegrees v_sign;
@@ -266,12 +271,16 @@ void SetDofFromText(std::string_view name, std::string_view degrees_or_mm, HandP
 }
 
 void CheckWithinLimits(const HandPose& pose, std::string_view context) {
-  for (int dof = kNumGlobalDofs; dof < kNumDofs; ++dof) {
+  for (int dof = 0; dof < kNumDofs; ++dof) {
     const DofInfo& info = DofTable()[dof];
     const double value = pose.dofs[dof];
-    if (!std::isfinite(value) || value < info.lower - 1e-9 || value > info.upper + 1e-9) {
+    if (!std::isfinite(value)) {
       throw InputError(std::string(context) + ": DOF '" + std::string(info.name) +
-                       "' = " + std::to_string(value / kDeg) + " degrees is outside its limits [" +
+                       "' is not a finite number");
+    }
+    if (value < info.lower - 1e-9 || value > info.upper + 1e-9) {
+      throw InputError(std::string(context) + ": DOF '" + std::string(info.name) + "' = " +
+                       std::to_string(value / kDeg) + " degrees is outside its limits [" +
                        std::to_string(info.lower / kDeg) + ", " +
                        std::to_string(info.upper / kDeg) + "]");
     }

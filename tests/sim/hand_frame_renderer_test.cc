@@ -6,6 +6,7 @@
 
 #include "sim/mesh_generator.h"
 #include "sim/rig_io.h"
+#include "sim/skinning.h"
 #include "tests/sim/test_hands.h"
 
 namespace handloop::sim {
@@ -45,6 +46,41 @@ TEST(HandFrameRenderer, FrontalOpenHandShowsEveryPartLabel) {
     for (int u = 0; u < frame.labels.cols; ++u) labels.insert(frame.labels.at<std::uint8_t>(v, u));
   }
   EXPECT_EQ(labels.size(), static_cast<size_t>(kNumPartLabels + 1));  // with 0 = not hand
+}
+
+TEST(HandFrameRenderer, NamedPosesDoWhatTheirNamesSay) {
+  const auto tips = [](const std::string& name) {
+    return Keypoints(PoseSkeleton(DefaultRig(), *FindNamedPose(name)));
+  };
+  const double hand_length = HandLength(DefaultRig().mesh);
+  // Pinch: the thumb and index fingertips touch.
+  const auto pinch = tips("pinch");
+  EXPECT_LT((pinch[4] - pinch[8]).norm(), 15.0);
+  // Fist: every fingertip is curled back to within half a hand length of the wrist.
+  const auto fist = tips("fist");
+  for (int tip : {8, 12, 16, 20}) EXPECT_LT((fist[tip] - fist[0]).norm(), 0.5 * hand_length) << tip;
+  // Point and count_1: the index is out, the others are curled.
+  for (const char* name : {"point", "count_1"}) {
+    const auto pose = tips(name);
+    EXPECT_GT((pose[8] - pose[0]).norm(), 0.9 * hand_length) << name;
+    EXPECT_LT((pose[12] - pose[0]).norm(), 0.5 * hand_length) << name;
+  }
+  // v_sign: index and middle out and apart, ring and pinky curled.
+  const auto v_sign = tips("v_sign");
+  EXPECT_GT((v_sign[8] - v_sign[12]).norm(), 40.0);
+  EXPECT_LT((v_sign[16] - v_sign[0]).norm(), 0.5 * hand_length);
+  // count_n extends n fingers.
+  for (int count = 1; count <= 4; ++count) {
+    const auto pose = tips("count_" + std::to_string(count));
+    for (int finger = 1; finger <= 4; ++finger) {
+      const double reach = (pose[4 * finger + 4] - pose[0]).norm();
+      if (finger <= count) {
+        EXPECT_GT(reach, 0.85 * hand_length) << count << " " << finger;
+      } else {
+        EXPECT_LT(reach, 0.5 * hand_length) << count << " " << finger;
+      }
+    }
+  }
 }
 
 TEST(HandFrameRenderer, KeypointsProjectOntoTheRenderedHand) {

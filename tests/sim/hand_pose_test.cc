@@ -3,6 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <functional>
+
 #include "sim/hand_skeleton.h"
 #include "sim/input_error.h"
 
@@ -56,8 +59,6 @@ TEST(HandPose, GlobalTransformRoundTripsThroughEulerAngles) {
   copy.SetGlobalTransform(transform);
   EXPECT_TRUE(copy.GlobalTransform().isApprox(transform, 1e-12));
   // R = Rz Ry Rx: a pure rx rotates y toward z.
-  EXPECT_TRUE(EulerXyzToMatrix(M_PI / 2, 0, 0) * Eigen::Vector3d::UnitY() ==
-              EulerXyzToMatrix(M_PI / 2, 0, 0) * Eigen::Vector3d::UnitY());
   EXPECT_TRUE((EulerXyzToMatrix(M_PI / 2, 0, 0) * Eigen::Vector3d::UnitY())
                   .isApprox(Eigen::Vector3d::UnitZ(), 1e-12));
 }
@@ -79,6 +80,10 @@ TEST(HandPose, SetDofFromTextUsesDegreesAndRefusesBadInput) {
 }
 
 TEST(HandPose, CheckWithinLimitsNamesTheDof) {
+  HandPose nan_rotation;
+  nan_rotation.dofs[4] = std::nan("");
+  EXPECT_THAT(InputErrorMessage([&] { CheckWithinLimits(nan_rotation, "frame 2"); }),
+              HasSubstr("'global_ry'"));
   HandPose pose;
   pose.dofs[*FindDof("ring_dip_flex")] = 3.0;
   EXPECT_THAT(InputErrorMessage([&] { CheckWithinLimits(pose, "frame 7"); }),
