@@ -129,10 +129,10 @@ std::map<std::string, PoseDegrees, std::less<>> MakeNamedPoses() {
 
   // Thumb tip meets index tip (tip joints 8 mm apart on the default hand: the pads
   // touch; found by a small search over these seven angles); the other fingers relax.
-  poses["pinch"] = {{"thumb_cmc_flex", 30}, {"thumb_cmc_abd", 18}, {"thumb_mcp_flex", 13},
-                    {"thumb_ip_flex", 5},   {"index_mcp_flex", 50}, {"index_pip_flex", 40},
+  poses["pinch"] = {{"thumb_cmc_flex", 30}, {"thumb_cmc_abd", 18},   {"thumb_mcp_flex", 13},
+                    {"thumb_ip_flex", 5},   {"index_mcp_flex", 50},  {"index_pip_flex", 40},
                     {"index_dip_flex", 22}, {"middle_mcp_flex", 20}, {"middle_pip_flex", 25},
-                    {"ring_mcp_flex", 22},  {"ring_pip_flex", 28},  {"pinky_mcp_flex", 25},
+                    {"ring_mcp_flex", 22},  {"ring_pip_flex", 28},   {"pinky_mcp_flex", 25},
                     {"pinky_pip_flex", 30}};
 
   PoseDegrees v_sign;
@@ -279,8 +279,8 @@ void CheckWithinLimits(const HandPose& pose, std::string_view context) {
                        "' is not a finite number");
     }
     if (value < info.lower - 1e-9 || value > info.upper + 1e-9) {
-      throw InputError(std::string(context) + ": DOF '" + std::string(info.name) + "' = " +
-                       std::to_string(value / kDeg) + " degrees is outside its limits [" +
+      throw InputError(std::string(context) + ": DOF '" + std::string(info.name) +
+                       "' = " + std::to_string(value / kDeg) + " degrees is outside its limits [" +
                        std::to_string(info.lower / kDeg) + ", " +
                        std::to_string(info.upper / kDeg) + "]");
     }

@@ -28,13 +28,15 @@ size_t ZeroUnreferencedGlbBytes(std::string* glb) {
   }
   const size_t json_length = ReadU32(bytes, kHeaderBytes);
   const size_t json_start = kHeaderBytes + kChunkHeaderBytes;
-  if (ReadU32(bytes, kHeaderBytes + 4) != kChunkJson || json_start + json_length + kChunkHeaderBytes > bytes.size()) {
+  if (ReadU32(bytes, kHeaderBytes + 4) != kChunkJson ||
+      json_start + json_length + kChunkHeaderBytes > bytes.size()) {
     return 0;
   }
   const size_t bin_header = json_start + json_length;
   const size_t bin_length = ReadU32(bytes, bin_header);
   const size_t bin_start = bin_header + kChunkHeaderBytes;
-  if (ReadU32(bytes, bin_header + 4) != kChunkBin || bin_start + bin_length > bytes.size()) return 0;
+  if (ReadU32(bytes, bin_header + 4) != kChunkBin || bin_start + bin_length > bytes.size())
+    return 0;
 
   const nlohmann::json json =
       nlohmann::json::parse(bytes.begin() + json_start, bytes.begin() + bin_header, nullptr, false);

@@ -64,7 +64,8 @@ std::vector<sim::Primitive> ScenePrimitives(const SceneOptions& options) {
     sphere.type = sim::Primitive::Type::kSphere;
     sphere.center = Eigen::Vector3d(values[0], values[1], values[2]);
     sphere.radius = values[3];
-    if (!(sphere.radius > 0.0)) throw sim::InputError("--sphere '" + text + "': radius must be > 0");
+    if (!(sphere.radius > 0.0))
+      throw sim::InputError("--sphere '" + text + "': radius must be > 0");
     primitives.push_back(sphere);
   }
   return primitives;

@@ -33,7 +33,8 @@ void AddCameraOptions(CLI::App* app, CameraOptions* options);
 Eigen::Isometry3d CameraFromWorld(const CameraOptions& options);
 
 // "A,B,..." -> exactly count numbers; InputError naming the option otherwise.
-std::vector<double> ParseNumberList(const std::string& text, size_t count, const std::string& option);
+std::vector<double> ParseNumberList(const std::string& text, size_t count,
+                                    const std::string& option);
 // "X,Y,Z" -> vector.
 Eigen::Vector3d ParseTriple(const std::string& text, const std::string& option);
 

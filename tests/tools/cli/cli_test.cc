@@ -78,7 +78,7 @@ TEST_F(CliTest, RenderWritesDepthLabelsPreviewAndFrames) {
   const std::string out = dir_ + "/render";
   const RunResult result =
       RunHandloop("render --mesh " + mesh_ +
-          " --pose fist --dof index_mcp_flex=10 --frames 2 --wall-mm 600 --out " + out);
+                  " --pose fist --dof index_mcp_flex=10 --frames 2 --wall-mm 600 --out " + out);
   ASSERT_EQ(result.exit_code, 0) << result.output;
   for (const char* file :
        {"depth/000000.png", "depth/000001.png", "labels/000001.png", "preview/000000.png"}) {
