@@ -86,7 +86,8 @@ int RunJob(RenderJob job, const SceneOptions& scene) {
   StagedDirectory output(scene.out, scene.overwrite);
   WriteRenderJob(job, output);
   output.Commit();
-  std::cout << "wrote " << job.frames.size() << " frames to " << scene.out << "\n";
+  std::cout << "wrote " << job.frames.size() << (job.frames.size() == 1 ? " frame" : " frames")
+            << " to " << scene.out << "\n";
   return kExitOk;
 }
 
