@@ -131,8 +131,18 @@ GatheredSkin GatherSkin(const aiScene& scene, const JointMapFile& map, const std
       if (const auto it = map.joints.find(name); it != map.joints.end()) joint = it->second;
       if (!joint) joint = BuiltInJointForBone(name);
       if (!joint) {
-        throw InputError(where + ": bone '" + name +
-                         "' maps to no hand joint (pass a joint map file to name it)");
+        // Helper bones that move no vertex (an armature root, an IK target) are
+        // harmless; a bone that carries skin must be named.
+        bool weighted = false;
+        for (unsigned w = 0; w < bone.mNumWeights && !weighted; ++w) {
+          weighted = bone.mWeights[w].mWeight > 0.f;
+        }
+        if (weighted) {
+          throw InputError(where + ": bone '" + name +
+                           "' maps to no hand joint (pass a joint map file to name it)");
+        }
+        report->warnings.push_back(where + ": bone '" + name + "' moves no vertex; ignored");
+        continue;
       }
       if (!gathered.side_hint) gathered.side_hint = SideFromName(name);
       const int target = *joint == kRigidToWrist ? kWrist : *joint;

@@ -43,9 +43,10 @@ struct RigLoadReport {
   std::vector<std::string> warnings;  // e.g. tip joints derived from vertices
 };
 
+// Bones that map to no joint are ignored (with a warning) if they carry no weight.
 // Throws InputError naming the file and the problem: missing or unreadable file, no
-// mesh, no skin, unmapped or duplicated joints, missing required joints, vertices
-// without weights, undetectable units.
+// mesh, no skin, a weighted bone that maps to no joint, two bones for one joint,
+// missing required joints, vertices without weights, undetectable units.
 HandRig LoadHandRig(const std::string& path, const RigLoadOptions& options = {},
                     RigLoadReport* report = nullptr);
 

@@ -154,6 +154,15 @@ TEST(RigIo, JointMapFileNamesUnknownBones) {
     options.bone_names[joint] = "Bone" + std::to_string(joint);
   SaveHandMesh(mesh, Side::kRight, dir + "/custom.glb", options);
   EXPECT_THAT(LoadError(dir + "/custom.glb"), HasSubstr("bone 'Bone0' maps to no hand joint"));
+  // An unknown bone that moves no vertex is ignored: here the tips, which carry no skin.
+  RigSaveOptions extra_tips;
+  for (int finger = 0; finger < kNumFingers; ++finger) {
+    extra_tips.bone_names[FingerFirstJoint(finger) + 3] = "Helper" + std::to_string(finger);
+  }
+  SaveHandMesh(mesh, Side::kRight, dir + "/helpers.glb", extra_tips);
+  RigLoadReport report;
+  LoadHandRig(dir + "/helpers.glb", {}, &report);
+  EXPECT_THAT(report.warnings, ::testing::Contains(HasSubstr("bone 'Helper0' moves no vertex")));
   {
     std::ofstream map(dir + "/map.yaml");
     map << "side: right\njoints:\n";
