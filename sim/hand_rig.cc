@@ -15,9 +15,15 @@ Eigen::Vector3d OrthogonalTo(const Eigen::Vector3d& direction, const Eigen::Vect
 }
 
 // Rotation axis that turns a bone pointing along `bone` toward `toward` for a positive
-// angle: with a = bone x toward (both unit, orthogonal), a x bone = toward.
-Eigen::Vector3d AxisTurning(const Eigen::Vector3d& bone, const Eigen::Vector3d& toward) {
-  return bone.cross(OrthogonalTo(toward, bone)).normalized();
+// angle: with a = bone x toward (both unit, orthogonal), a x bone = toward. A bone
+// (nearly) parallel to `toward` has no such axis.
+Eigen::Vector3d AxisTurning(const Eigen::Vector3d& bone, const Eigen::Vector3d& toward, int joint) {
+  const Eigen::Vector3d across = toward - toward.dot(bone) * bone;
+  if (across.norm() < 0.1) {
+    throw InputError("rig: the bone of joint '" + std::string(JointName(joint)) +
+                     "' points along its own rotation direction; cannot derive its axes");
+  }
+  return bone.cross(across.normalized()).normalized();
 }
 
 Eigen::Vector3d BoneDirection(const HandMesh& mesh, int joint) {
@@ -42,6 +48,14 @@ HandRig BuildRig(HandMesh mesh, Side side) {
         throw InputError("rig: skin refers to joint " + std::to_string(influences.joints[slot]));
       }
     }
+  }
+  for (int joint = 0; joint < kNumJoints; ++joint) {
+    if (!mesh.joints[joint].allFinite()) {
+      throw InputError("rig: joint '" + std::string(JointName(joint)) + "' is not finite");
+    }
+  }
+  for (const Eigen::Vector3f& vertex : mesh.vertices) {
+    if (!vertex.allFinite()) throw InputError("rig: a vertex is not finite");
   }
   if (mesh.skin.size() != mesh.vertices.size()) {
     throw InputError("rig: " + std::to_string(mesh.vertices.size()) + " vertices but " +
@@ -89,8 +103,8 @@ HandRig BuildRig(HandMesh mesh, Side side) {
     const Eigen::Vector3d bone = BoneDirection(mesh, joint);
     const int chain = JointChainIndex(joint);
     if (finger != kThumb) {
-      rig.flexion_axis[joint] = AxisTurning(bone, toward_palm);
-      if (chain == 0) rig.abduction_axis[joint] = AxisTurning(bone, toward_thumb);
+      rig.flexion_axis[joint] = AxisTurning(bone, toward_palm, joint);
+      if (chain == 0) rig.abduction_axis[joint] = AxisTurning(bone, toward_thumb, joint);
       continue;
     }
     // Thumb: CMC flexion swings it across the palm (in the palm plane, toward the
@@ -98,10 +112,10 @@ HandRig BuildRig(HandMesh mesh, Side side) {
     // The thumb's nail faces sideways, so MCP and IP flex between the two.
     const Eigen::Vector3d across_palm = OrthogonalTo(-toward_thumb, toward_palm);
     if (chain == 0) {
-      rig.flexion_axis[joint] = AxisTurning(bone, across_palm);
-      rig.abduction_axis[joint] = AxisTurning(bone, toward_palm);
+      rig.flexion_axis[joint] = AxisTurning(bone, across_palm, joint);
+      rig.abduction_axis[joint] = AxisTurning(bone, toward_palm, joint);
     } else {
-      rig.flexion_axis[joint] = AxisTurning(bone, (toward_palm + across_palm).normalized());
+      rig.flexion_axis[joint] = AxisTurning(bone, (toward_palm + across_palm).normalized(), joint);
     }
   }
   rig.labels = VertexPartLabels(mesh);

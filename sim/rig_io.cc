@@ -38,6 +38,8 @@ std::optional<double> MillimetresPerUnitName(const std::string& units) {
   return std::nullopt;
 }
 
+JointMapFile ParseJointMap(const YAML::Node& root, const std::string& where);
+
 JointMapFile ReadJointMapFile(const std::string& path) {
   const std::string where = "joint map '" + path + "'";
   if (!std::filesystem::is_regular_file(path)) throw InputError(where + ": file not found");
@@ -48,6 +50,15 @@ JointMapFile ReadJointMapFile(const std::string& path) {
     throw InputError(where + ": line " + std::to_string(error.mark.line + 1) + ": " + error.msg);
   }
   if (!root.IsMap()) throw InputError(where + ": expected a mapping with a 'joints' key");
+  try {
+    return ParseJointMap(root, where);
+  } catch (const YAML::Exception& error) {
+    // A key or value of the wrong kind (a list where a name belongs, ...).
+    throw InputError(where + ": line " + std::to_string(error.mark.line + 1) + ": " + error.msg);
+  }
+}
+
+JointMapFile ParseJointMap(const YAML::Node& root, const std::string& where) {
   JointMapFile map;
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
@@ -154,12 +165,25 @@ GatheredSkin GatherSkin(const aiScene& scene, const JointMapFile& map, const std
         }
         // The joint sits at the bone's origin in the bind pose.
         const Eigen::Matrix4d bind = ToEigen(bone.mOffsetMatrix).inverse();
-        gathered.mesh.joints[*joint] = bind.block<3, 1>(0, 3);
+        const Eigen::Vector3d position = bind.block<3, 1>(0, 3);
+        if (!position.allFinite()) {
+          throw InputError(where + ": bone '" + name +
+                           "' has a singular or non-finite bind matrix");
+        }
+        // Meshes are merged in their own spaces, which is only right if they agree on
+        // where every joint is.
+        if (gathered.has_joint[*joint] &&
+            (position - gathered.mesh.joints[*joint]).norm() > 1e-6 * (1.0 + position.norm())) {
+          throw InputError(where + ": meshes disagree on where bone '" + name +
+                           "' is bound (several meshes in different frames are not supported)");
+        }
+        gathered.mesh.joints[*joint] = position;
         gathered.has_joint[*joint] = true;
       }
       for (unsigned w = 0; w < bone.mNumWeights; ++w) {
         const aiVertexWeight& weight = bone.mWeights[w];
-        if (weight.mVertexId >= mesh.mNumVertices || !(weight.mWeight >= 0.f)) {
+        if (weight.mVertexId >= mesh.mNumVertices || !std::isfinite(weight.mWeight) ||
+            weight.mWeight < 0.f) {
           throw InputError(where + ": bone '" + name + "' has an invalid vertex weight");
         }
         if (weight.mWeight > 0.f)
@@ -292,6 +316,10 @@ HandRig LoadHandRig(const std::string& path, const RigLoadOptions& options, RigL
     side = *node_side;
   } else if (gathered.side_hint) {
     side = *gathered.side_hint;
+  } else {
+    report->warnings.push_back(where +
+                               ": no left/right hint in the file's names; taken as a right "
+                               "hand (pass the side if it is a left one)");
   }
   return BuildRig(std::move(gathered.mesh), side);
 }

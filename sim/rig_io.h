@@ -23,8 +23,8 @@ struct RigLoadOptions {
   // Which hand; unset = the mapping file's `side`, else a `left`/`right` hint in the
   // node or bone names, else right.
   std::optional<Side> side;
-  // Millimetres per file unit; unset = detected from the hand's size (metres,
-  // centimetres or millimetres), else the mapping file's `units`.
+  // Millimetres per file unit; unset = the mapping file's `units`, else detected
+  // from the hand's size (metres, centimetres or millimetres).
   std::optional<double> millimetres_per_unit;
   // Optional YAML file:
   //   side: left            # optional

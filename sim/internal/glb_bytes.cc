@@ -42,11 +42,15 @@ size_t ZeroUnreferencedGlbBytes(std::string* glb) {
       nlohmann::json::parse(bytes.begin() + json_start, bytes.begin() + bin_header, nullptr, false);
   if (json.is_discarded() || !json.contains("bufferViews")) return 0;
   std::vector<bool> referenced(bin_length, false);
-  for (const auto& view : json["bufferViews"]) {
-    if (view.value("buffer", 0) != 0) continue;  // only buffer 0 lives in the BIN chunk
-    const size_t offset = view.value("byteOffset", size_t{0});
-    const size_t length = view.value("byteLength", size_t{0});
-    for (size_t i = offset; i < offset + length && i < bin_length; ++i) referenced[i] = true;
+  try {
+    for (const auto& view : json.at("bufferViews")) {
+      if (view.value("buffer", 0) != 0) continue;  // only buffer 0 lives in the BIN chunk
+      const size_t offset = view.value("byteOffset", size_t{0});
+      const size_t length = view.value("byteLength", size_t{0});
+      for (size_t i = offset; i < offset + length && i < bin_length; ++i) referenced[i] = true;
+    }
+  } catch (const nlohmann::json::exception&) {
+    return 0;  // views of the wrong JSON types: not a GLB this fix-up understands
   }
   size_t zeroed = 0;
   for (size_t i = 0; i < bin_length; ++i) {

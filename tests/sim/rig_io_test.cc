@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -114,7 +115,12 @@ TEST(RigIo, FlatWebXrRigWithoutTipsLoadsAndPoses) {
       const int tip = FingerFirstJoint(finger) + 3;
       EXPECT_LT((rig.mesh.joints[tip] - reference.mesh.joints[tip]).norm(), 12.0) << format;
     }
-    EXPECT_EQ(report.warnings.size(), 5u) << format;
+    EXPECT_EQ(std::count_if(report.warnings.begin(), report.warnings.end(),
+                            [](const std::string& w) {
+                              return w.find("farthest vertex") != std::string::npos;
+                            }),
+              5)
+        << format;
     for (int joint = kWrist; joint < kNumJoints; ++joint) {
       if (IsTipJoint(joint)) continue;
       EXPECT_LT((rig.mesh.joints[joint] - reference.mesh.joints[joint]).norm(), 1e-3)

@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "sim/hand_rig.h"
+#include "sim/input_error.h"
 #include "tests/sim/test_hands.h"
 
 namespace handloop::sim {
@@ -87,6 +89,51 @@ TEST(Skinning, FingertipKeypointsFollowForwardKinematics) {
   }
   EXPECT_NEAR(keypoints[0].x(), 30.0, 1e-9);  // wrist is the translated origin
   EXPECT_NEAR(keypoints[0].z(), 400.0, 1e-9);
+}
+
+TEST(Skinning, TheRigDoesNotDependOnTheFrameTheMeshCameIn) {
+  for (const Side side : {Side::kRight, Side::kLeft}) {
+    HandMesh mesh = testing::MakeBoxHand();
+    if (side == Side::kLeft) {
+      for (auto& v : mesh.vertices) v.x() = -v.x();
+      for (auto& j : mesh.joints) j.x() = -j.x();
+    }
+    Eigen::Isometry3d input_from_hand = Eigen::Isometry3d::Identity();
+    input_from_hand.linear() = EulerXyzToMatrix(0.7, -1.9, 2.6);
+    input_from_hand.translation() = Eigen::Vector3d(120, -40, 900);
+    HandMesh moved = mesh;
+    for (auto& v : moved.vertices) v = (input_from_hand * v.cast<double>()).cast<float>();
+    for (auto& j : moved.joints) j = input_from_hand * j;
+    const HandRig reference = BuildRig(mesh, side);
+    const HandRig rig = BuildRig(moved, side);
+    EXPECT_TRUE(
+        (rig.hand_from_input * input_from_hand).isApprox(Eigen::Isometry3d::Identity(), 1e-9));
+    for (size_t i = 0; i < mesh.vertices.size(); ++i) {
+      ASSERT_LT((rig.mesh.vertices[i] - reference.mesh.vertices[i]).norm(), 1e-3) << i;
+    }
+    for (int joint = 0; joint < kNumJoints; ++joint) {
+      EXPECT_LT((rig.flexion_axis[joint] - reference.flexion_axis[joint]).norm(), 1e-9);
+      EXPECT_LT((rig.abduction_axis[joint] - reference.abduction_axis[joint]).norm(), 1e-9);
+    }
+    const HandPose fist = *FindNamedPose("fist");
+    EXPECT_LT((PoseSkeleton(rig, fist).joint_positions[kRingTip] -
+               PoseSkeleton(reference, fist).joint_positions[kRingTip])
+                  .norm(),
+              1e-6);
+  }
+}
+
+TEST(Skinning, DegenerateRigsAreRefused) {
+  HandMesh mesh = testing::MakeBoxHand();
+  mesh.joints[kIndexPip] = mesh.joints[kIndexMcp];  // a bone of zero length
+  EXPECT_THROW(BuildRig(mesh, Side::kRight), InputError);
+  mesh = testing::MakeBoxHand();
+  mesh.joints[kIndexDip] =
+      mesh.joints[kIndexPip] + Eigen::Vector3d(0, 0, -20);  // along the flexion
+  EXPECT_THROW(BuildRig(mesh, Side::kRight), InputError);
+  mesh = testing::MakeBoxHand();
+  mesh.joints[kRingTip].x() = std::nan("");
+  EXPECT_THROW(BuildRig(mesh, Side::kRight), InputError);
 }
 
 TEST(Skinning, SignConventionsHoldForBothSides) {

@@ -34,6 +34,11 @@ int main(int argc, char** argv) {
     } catch (const handloop::sim::InputError& error) {
       std::cerr << "handloop " << command.app->get_name() << ": error: " << error.what() << "\n";
       return kExitBadInput;
+    } catch (const std::exception& error) {
+      // Not a known kind of bad input, but most likely still caused by one (a library
+      // refusing a file): report it the same way, after every destructor has run.
+      std::cerr << "handloop " << command.app->get_name() << ": error: " << error.what() << "\n";
+      return kExitBadInput;
     }
   }
   return kExitBadInput;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -111,7 +112,10 @@ sim::HandRig LoadRig(const RigOptions& options) {
   if (options.units == "cm") load.millimetres_per_unit = 10.0;
   if (options.units == "mm") load.millimetres_per_unit = 1.0;
   load.joint_map_file = options.joint_map;
-  return sim::LoadHandRig(options.mesh_path, load);
+  sim::RigLoadReport report;
+  sim::HandRig rig = sim::LoadHandRig(options.mesh_path, load, &report);
+  for (const std::string& warning : report.warnings) std::cerr << "warning: " << warning << "\n";
+  return rig;
 }
 
 void AddCameraOptions(CLI::App* app, CameraOptions* options) {

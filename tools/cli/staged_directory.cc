@@ -8,23 +8,46 @@ namespace handloop::cli {
 
 namespace fs = std::filesystem;
 
-StagedDirectory::StagedDirectory(const fs::path& target, bool overwrite) : target_(target) {
+namespace {
+
+// The target as an absolute path naming the directory itself ("out/" and "out" are
+// the same; "." is the current directory by name), or InputError for paths that name
+// no replaceable directory, such as "/".
+fs::path NormalizedTarget(const fs::path& target) {
+  fs::path normalized = fs::absolute(target).lexically_normal();
+  if (!normalized.has_filename()) normalized = normalized.parent_path();
+  if (normalized == normalized.root_path() || normalized.filename() == "..") {
+    throw sim::InputError("output '" + target.string() + "': not a directory that can be written");
+  }
+  return normalized;
+}
+
+}  // namespace
+
+StagedDirectory::StagedDirectory(const fs::path& target, bool overwrite)
+    : target_(NormalizedTarget(target)) {
   std::error_code error;
-  if (fs::exists(target_) && !(fs::is_directory(target_) && fs::is_empty(target_)) && !overwrite) {
-    throw sim::InputError("output '" + target_.string() +
+  const bool exists = fs::exists(target_, error);
+  if (exists && !fs::is_directory(target_, error)) {
+    throw sim::InputError("output '" + target.string() + "' exists and is not a directory");
+  }
+  if (exists && !fs::is_empty(target_, error) && !overwrite) {
+    throw sim::InputError("output '" + target.string() +
                           "' exists and is not empty (pass --overwrite to replace it)");
   }
-  const fs::path parent = fs::absolute(target_).parent_path();
+  const fs::path parent = target_.parent_path();
   fs::create_directories(parent, error);
   if (error) {
-    throw sim::InputError("output '" + target_.string() + "': cannot create " + parent.string() +
+    throw sim::InputError("output '" + target.string() + "': cannot create " + parent.string() +
                           ": " + error.message());
   }
-  staging_ = parent / ("." + target_.filename().string() + ".partial-" + std::to_string(getpid()));
+  const std::string suffix = "-" + std::to_string(getpid());
+  staging_ = parent / ("." + target_.filename().string() + ".partial" + suffix);
+  backup_ = parent / ("." + target_.filename().string() + ".replaced" + suffix);
   fs::remove_all(staging_, error);
   fs::create_directory(staging_, error);
   if (error) {
-    throw sim::InputError("output '" + target_.string() + "': cannot create " + staging_.string() +
+    throw sim::InputError("output '" + target.string() + "': cannot create " + staging_.string() +
                           ": " + error.message());
   }
 }
@@ -37,19 +60,36 @@ StagedDirectory::~StagedDirectory() {
 
 fs::path StagedDirectory::Subdirectory(const std::string& name) const {
   const fs::path directory = staging_ / name;
-  fs::create_directories(directory);
+  std::error_code error;
+  fs::create_directories(directory, error);
+  if (error) {
+    throw sim::InputError("output: cannot create " + directory.string() + ": " + error.message());
+  }
   return directory;
 }
 
 void StagedDirectory::Commit() {
+  // An existing target is moved aside first and deleted only once the new output
+  // is in place; if the swap fails, it is put back.
   std::error_code error;
-  if (fs::exists(target_)) fs::remove_all(target_, error);
+  const bool replacing = fs::exists(target_);
+  if (replacing) {
+    fs::remove_all(backup_, error);
+    fs::rename(target_, backup_, error);
+    if (error) {
+      throw sim::InputError("output '" + target_.string() +
+                            "': cannot move the old output aside: " + error.message());
+    }
+  }
   fs::rename(staging_, target_, error);
   if (error) {
+    std::error_code ignored;
+    if (replacing) fs::rename(backup_, target_, ignored);
     throw sim::InputError("output '" + target_.string() +
                           "': cannot move the finished output in place: " + error.message());
   }
   committed_ = true;
+  if (replacing) fs::remove_all(backup_, error);
 }
 
 }  // namespace handloop::cli

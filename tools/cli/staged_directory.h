@@ -14,7 +14,8 @@ namespace handloop::cli {
 
 class StagedDirectory {
  public:
-  // Throws sim::InputError if target exists and is not empty, unless overwrite.
+  // Throws sim::InputError if target exists and is not an empty directory (unless
+  // overwrite, and then only if it is a directory), or cannot be created.
   StagedDirectory(const std::filesystem::path& target, bool overwrite);
   ~StagedDirectory();
   StagedDirectory(const StagedDirectory&) = delete;
@@ -30,6 +31,7 @@ class StagedDirectory {
  private:
   std::filesystem::path target_;
   std::filesystem::path staging_;
+  std::filesystem::path backup_;  // where a replaced target waits until the swap is done
   bool committed_ = false;
 };
 

@@ -43,6 +43,16 @@ TEST(GlbBytes, ZeroesExactlyTheBytesNoBufferViewCovers) {
   EXPECT_EQ(ZeroUnreferencedGlbBytes(&glb), 0u);  // idempotent
 }
 
+TEST(GlbBytes, LeavesViewsOfTheWrongTypeAlone) {
+  std::string glb = MakeGlb();
+  const size_t view = glb.find("\"byteOffset\":12");
+  ASSERT_NE(view, std::string::npos);
+  glb.replace(view, 16, "\"byteOffset\":\"x\"");  // same length, a string offset
+  const std::string before = glb;
+  EXPECT_EQ(ZeroUnreferencedGlbBytes(&glb), 0u);
+  EXPECT_EQ(glb, before);
+}
+
 TEST(GlbBytes, LeavesOtherDataAlone) {
   for (std::string bytes :
        {std::string("not a glb at all, clearly"), MakeGlb().substr(0, 40), std::string()}) {

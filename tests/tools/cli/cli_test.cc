@@ -67,8 +67,12 @@ class CliTest : public ::testing::Test {
 TEST_F(CliTest, HelpListsTheSubcommands) {
   const RunResult result = RunHandloop("--help");
   EXPECT_EQ(result.exit_code, 0);
-  for (const char* command : {"mesh", "render", "demo"})
-    EXPECT_THAT(result.output, HasSubstr(command));
+  // Each subcommand on a line of its own under "Subcommands:".
+  const size_t list = result.output.find("Subcommands:");
+  ASSERT_NE(list, std::string::npos);
+  for (const char* command : {"\n  mesh ", "\n  render ", "\n  demo "}) {
+    EXPECT_THAT(result.output.substr(list), HasSubstr(command));
+  }
   EXPECT_EQ(RunHandloop("render --help").exit_code, 0);
   EXPECT_EQ(RunHandloop("").exit_code, 2);
   EXPECT_EQ(RunHandloop("fly").exit_code, 2);
@@ -112,6 +116,22 @@ TEST_F(CliTest, RenderWritesDepthLabelsPreviewAndFrames) {
   EXPECT_FALSE(fs::exists(out + "/depth/000001.png"));
 }
 
+TEST_F(CliTest, OutputWithATrailingSlashIsTheSameDirectory) {
+  const std::string out = dir_ + "/slash";
+  ASSERT_EQ(RunHandloop("render --mesh " + mesh_ + " --out " + out + "/").exit_code, 0);
+  EXPECT_TRUE(fs::exists(out + "/depth/000000.png"));
+  std::ofstream(out + "/old.txt") << "old";
+  ASSERT_EQ(RunHandloop("render --mesh " + mesh_ + " --frames 2 --overwrite --out " + out + "/")
+                .exit_code,
+            0);
+  EXPECT_TRUE(fs::exists(out + "/depth/000001.png"));
+  EXPECT_FALSE(fs::exists(out + "/old.txt"));
+  // Nothing hidden (staging or replaced output) is left beside it.
+  for (const auto& entry : fs::directory_iterator(dir_)) {
+    EXPECT_NE(entry.path().filename().string()[0], '.') << entry.path();
+  }
+}
+
 TEST_F(CliTest, BadInputGivesOneMessageExitTwoAndNoOutput) {
   ExpectBadInput("--mesh " + dir_ + "/nope.glb", "nope.glb': file not found");
   ExpectBadInput("--mesh " + mesh_ + " --pose thumbs_up", "unknown pose 'thumbs_up'");
@@ -124,6 +144,8 @@ TEST_F(CliTest, BadInputGivesOneMessageExitTwoAndNoOutput) {
   ExpectBadInput("--mesh " + mesh_ + " --frames 0", "--frames");
   ExpectBadInput("--mesh " + mesh_ + " --threads many", "--threads");
   ExpectBadInput("--mesh " + mesh_ + " --side middle", "--side");
+  std::ofstream(dir_ + "/map.yaml") << "joints:\n  ? [a]\n  : wrist\n";
+  ExpectBadInput("--mesh " + mesh_ + " --joint-map " + dir_ + "/map.yaml", "map.yaml': line");
   std::ofstream(dir_ + "/corrupt.glb") << "glTF this is not";
   ExpectBadInput("--mesh " + dir_ + "/corrupt.glb", "corrupt.glb': cannot read");
 }
