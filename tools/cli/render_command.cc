@@ -82,6 +82,26 @@ sim::HandPose PlacedPose(const sim::HandPose& articulation, const SceneOptions& 
   return pose;
 }
 
+RenderJob MakeJob(const sim::HandRig& rig, const RigOptions& rig_options,
+                  const CameraOptions& camera, const SceneOptions& scene) {
+  RenderJob job;
+  job.mesh_path = rig_options.mesh_path;
+  job.rig = &rig;
+  job.intrinsics = camera.intrinsics;
+  job.threads = scene.threads;
+  return job;
+}
+
+RenderFrame MakeFrame(const std::string& pose_name, const sim::HandPose& articulation,
+                      const CameraOptions& camera, const SceneOptions& scene) {
+  RenderFrame frame;
+  frame.pose_name = pose_name;
+  frame.scene.hand_pose = PlacedPose(articulation, scene);
+  frame.scene.camera_from_world = CameraFromWorld(camera);
+  frame.scene.primitives = ScenePrimitives(scene);
+  return frame;
+}
+
 int RunJob(RenderJob job, const SceneOptions& scene) {
   StagedDirectory output(scene.out, scene.overwrite);
   WriteRenderJob(job, output);
@@ -129,17 +149,9 @@ Command AddRenderCommand(CLI::App& parent) {
                                   &articulation);
             }
             const sim::HandRig rig = LoadRig(options->rig);
-            RenderJob job;
-            job.mesh_path = options->rig.mesh_path;
-            job.rig = &rig;
-            job.intrinsics = options->camera.intrinsics;
-            job.threads = options->scene.threads;
-            RenderFrame frame;
-            frame.pose_name = options->pose;
-            frame.scene.hand_pose = PlacedPose(articulation, options->scene);
-            frame.scene.camera_from_world = CameraFromWorld(options->camera);
-            frame.scene.primitives = ScenePrimitives(options->scene);
-            job.frames.assign(options->frames, frame);
+            RenderJob job = MakeJob(rig, options->rig, options->camera, options->scene);
+            job.frames.assign(options->frames, MakeFrame(options->pose, articulation,
+                                                         options->camera, options->scene));
             return RunJob(std::move(job), options->scene);
           }};
 }
@@ -164,19 +176,11 @@ Command AddDemoCommand(CLI::App& parent) {
   app->get_option("--wall-mm")->capture_default_str();
   return {app, [options] {
             const sim::HandRig rig = LoadRig(options->rig);
-            RenderJob job;
-            job.mesh_path = options->rig.mesh_path;
-            job.rig = &rig;
-            job.intrinsics = options->camera.intrinsics;
-            job.threads = options->scene.threads;
+            RenderJob job = MakeJob(rig, options->rig, options->camera, options->scene);
             job.contact_sheet = true;
             for (const std::string& name : sim::NamedPoseNames()) {
-              RenderFrame frame;
-              frame.pose_name = name;
-              frame.scene.hand_pose = PlacedPose(sim::NamedPoseOrThrow(name), options->scene);
-              frame.scene.camera_from_world = CameraFromWorld(options->camera);
-              frame.scene.primitives = ScenePrimitives(options->scene);
-              job.frames.push_back(frame);
+              job.frames.push_back(
+                  MakeFrame(name, sim::NamedPoseOrThrow(name), options->camera, options->scene));
             }
             return RunJob(std::move(job), options->scene);
           }};
