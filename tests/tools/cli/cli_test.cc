@@ -146,6 +146,24 @@ TEST_F(CliTest, BadInputGivesOneMessageExitTwoAndNoOutput) {
   ExpectBadInput("--mesh " + mesh_ + " --side middle", "--side");
   std::ofstream(dir_ + "/map.yaml") << "joints:\n  ? [a]\n  : wrist\n";
   ExpectBadInput("--mesh " + mesh_ + " --joint-map " + dir_ + "/map.yaml", "map.yaml': line");
+  // The loader's refusals reach the program the same way.
+  std::ifstream whole(mesh_, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(whole)),
+                          std::istreambuf_iterator<char>());
+  std::ofstream(dir_ + "/truncated.glb", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  ExpectBadInput("--mesh " + dir_ + "/truncated.glb", "truncated.glb': cannot read");
+  std::ofstream(dir_ + "/rigid.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  ExpectBadInput("--mesh " + dir_ + "/rigid.obj", "no skinned mesh");
+  sim::RigSaveOptions unmapped;
+  unmapped.bone_names[sim::kIndexPip] = "Bone7";
+  sim::SaveHandMesh(sim::testing::MakeBoxHand(), sim::Side::kRight, dir_ + "/unmapped.glb",
+                    unmapped);
+  ExpectBadInput("--mesh " + dir_ + "/unmapped.glb", "bone 'Bone7' maps to no hand joint");
+  sim::RigSaveOptions duplicated;
+  duplicated.bone_names[sim::kIndexPip] = "index-finger-phalanx-proximal";
+  sim::SaveHandMesh(sim::testing::MakeBoxHand(), sim::Side::kRight, dir_ + "/duplicated.glb",
+                    duplicated);
+  ExpectBadInput("--mesh " + dir_ + "/duplicated.glb", "both map to joint 'index_mcp'");
   std::ofstream(dir_ + "/corrupt.glb") << "glTF this is not";
   ExpectBadInput("--mesh " + dir_ + "/corrupt.glb", "corrupt.glb': cannot read");
 }
