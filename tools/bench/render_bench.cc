@@ -20,6 +20,7 @@
 
 #include "sim/camera.h"
 #include "sim/render.h"
+#include "tests/sim/render_test_scenes.h"
 
 namespace handloop::sim {
 namespace {
@@ -33,59 +34,10 @@ struct UnitIcosphere {
   std::vector<Eigen::Vector3i> triangles;
 };
 
-// A geodesic sphere: each icosahedron face cut into frequency^2 triangles; shared
-// vertices are found by their exact barycentric key, so the mesh is watertight.
+// The tests' geodesic sphere, on the unit sphere: the bench scales it per frame.
 UnitIcosphere MakeUnitIcosphere(int frequency) {
-  const double phi = (1.0 + std::sqrt(5.0)) / 2.0;
-  const std::array<Eigen::Vector3d, 12> corners = {Eigen::Vector3d(-1, phi, 0),
-                                                   {1, phi, 0},
-                                                   {-1, -phi, 0},
-                                                   {1, -phi, 0},
-                                                   {0, -1, phi},
-                                                   {0, 1, phi},
-                                                   {0, -1, -phi},
-                                                   {0, 1, -phi},
-                                                   {phi, 0, -1},
-                                                   {phi, 0, 1},
-                                                   {-phi, 0, -1},
-                                                   {-phi, 0, 1}};
-  const int faces[20][3] = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
-                            {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
-                            {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
-                            {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
-  UnitIcosphere sphere;
-  std::map<std::array<int, 6>, int> index_of;
-  const auto vertex = [&](const int face[3], int i, int j) {
-    std::array<std::pair<int, int>, 3> terms = {
-        {{face[0], frequency - i - j}, {face[1], i}, {face[2], j}}};
-    std::sort(terms.begin(), terms.end());
-    std::array<int, 6> key;
-    key.fill(-1);
-    Eigen::Vector3d point = Eigen::Vector3d::Zero();
-    int slot = 0;
-    for (const auto& [corner, weight] : terms) {
-      if (weight == 0) continue;
-      key[slot++] = corner;
-      key[slot++] = weight;
-      point += weight * corners[corner];
-    }
-    const auto [it, inserted] = index_of.emplace(key, static_cast<int>(sphere.directions.size()));
-    if (inserted) sphere.directions.push_back(point.normalized());
-    return it->second;
-  };
-  for (const auto& face : faces) {
-    for (int i = 0; i < frequency; ++i) {
-      for (int j = 0; i + j < frequency; ++j) {
-        sphere.triangles.emplace_back(vertex(face, i, j), vertex(face, i + 1, j),
-                                      vertex(face, i, j + 1));
-        if (i + j + 1 < frequency) {
-          sphere.triangles.emplace_back(vertex(face, i + 1, j), vertex(face, i + 1, j + 1),
-                                        vertex(face, i, j + 1));
-        }
-      }
-    }
-  }
-  return sphere;
+  testing::TestMesh mesh = testing::Icosphere(frequency, 1.0, Eigen::Vector3d::Zero());
+  return {std::move(mesh.vertices), std::move(mesh.triangles)};
 }
 
 const UnitIcosphere& BenchSphere() {
