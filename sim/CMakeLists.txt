@@ -4,6 +4,19 @@ file(GLOB sim_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/*.cc)
 file(GLOB sim_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 
+# The built-in sensor profiles, compiled in as text.
+set(HANDLOOP_SENSOR_PROFILE_ENTRIES "")
+foreach(profile ideal senz3d senz3d_harsh)
+  set(profile_file ${CMAKE_CURRENT_SOURCE_DIR}/sensor_profiles/${profile}.yaml)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${profile_file})
+  file(READ ${profile_file} profile_text)
+  string(APPEND HANDLOOP_SENSOR_PROFILE_ENTRIES
+    "      {\"${profile}\", R\"handloop_profile(${profile_text})handloop_profile\"},\n")
+endforeach()
+configure_file(internal/sensor_profile_data.cc.in
+  ${CMAKE_CURRENT_BINARY_DIR}/sensor_profile_data.cc @ONLY)
+list(APPEND sim_sources ${CMAKE_CURRENT_BINARY_DIR}/sensor_profile_data.cc)
+
 add_library(handloop_sim ${sim_sources})
 add_library(handloop::sim ALIAS handloop_sim)
 set_target_properties(handloop_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME handloop_sim)

@@ -14,17 +14,15 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
-#include <charconv>
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
-#include <system_error>
-#include <type_traits>
 #include <utility>
 
 #include "sim/input_error.h"
 #include "sim/internal/hand_skin_weights.h"
 #include "sim/internal/mesh_simplifier.h"
+#include "sim/internal/number_text.h"
 #include "sim/internal/signed_distance_hand.h"
 
 namespace handloop::sim {
@@ -74,23 +72,14 @@ double Value(const ShapeKey& key, HandShape shape) {
   return key.real_field ? key.real_field(shape) : key.integer_field(shape);
 }
 
-std::string FormatNumber(double value) {
-  char buffer[32];
-  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), value);
-  return std::string(buffer, result.ptr);
-}
-
-std::string OutsideRangeMessage(const ShapeKey& key, std::string_view value) {
-  return "shape key '" + std::string(key.name) + "': value " + std::string(value) +
-         " is outside [" + FormatNumber(key.min) + ", " + FormatNumber(key.max) + "]";
-}
+std::string KeyName(const ShapeKey& key) { return "shape key '" + std::string(key.name) + "'"; }
 
 void ValidateShape(const HandShape& shape) {
   for (const ShapeKey& key : kShapeKeys) {
     const double value = Value(key, shape);
     // Written so that NaN fails too.
     if (!(value >= key.min && value <= key.max)) {
-      throw InputError(OutsideRangeMessage(key, FormatNumber(value)));
+      throw InputError(OutsideRangeMessage(KeyName(key), FormatNumber(value), key.min, key.max));
     }
   }
 }
@@ -98,16 +87,7 @@ void ValidateShape(const HandShape& shape) {
 // Parses all of text as a T, or throws InputError naming the key.
 template <typename T>
 T ParseNumber(const ShapeKey& key, std::string_view text) {
-  T number{};
-  const char* end = text.data() + text.size();
-  const auto [parsed_end, error] = std::from_chars(text.data(), end, number);
-  if (error == std::errc::result_out_of_range) throw InputError(OutsideRangeMessage(key, text));
-  if (error != std::errc() || parsed_end != end) {
-    throw InputError("shape key '" + std::string(key.name) + "': value '" + std::string(text) +
-                     (std::is_integral_v<T> ? "' is not an integer" : "' is not a number"));
-  }
-  if (!(number >= key.min && number <= key.max)) throw InputError(OutsideRangeMessage(key, text));
-  return number;
+  return ParseNumberInRange<T>(KeyName(key), text, key.min, key.max);
 }
 
 // ---------------------------------------------------------------------------------

@@ -1,5 +1,7 @@
 #include "sim/render.h"
 
+#include <emmintrin.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -21,9 +23,14 @@ using internal::kTileHeight;
 using internal::kTileWidth;
 using internal::MeshHit;
 using internal::PixelRect;
+using internal::PointRect;
 using internal::PreparedPrimitive;
 using internal::RenderThreadPool;
 using internal::ScopedFlushDenormals;
+
+// What a pixel or ray hit, besides a primitive's index: also its rank for ties.
+constexpr int kHitMesh = -1;
+constexpr int kHitNothing = -2;
 
 // Row pointers of the requested images; null when not requested.
 struct RowTargets {
@@ -33,6 +40,7 @@ struct RowTargets {
   std::uint8_t* object_ids = nullptr;
   float* normals = nullptr;  // x y z per pixel
   float* incidence = nullptr;
+  float* cos_incidence = nullptr;
 };
 
 template <typename T>
@@ -47,6 +55,41 @@ void ClearSpan(const RowTargets& row, int x0, int x1) {
   ClearSpan(row.object_ids, x0, x1);
   ClearSpan(row.normals, 3 * x0, 3 * x1);
   ClearSpan(row.incidence, x0, x1);
+  ClearSpan(row.cos_incidence, x0, x1);
+}
+
+// cos of the incidence angle at a hit of a sphere, box or capsule, t along
+// (ray_x, ray_y, 1): as the normals image's.
+float PrimitiveCosIncidence(const PreparedPrimitive& primitive, double t, double ray_x,
+                            double ray_y) {
+  const Eigen::Vector3d direction(ray_x, ray_y, 1.0);
+  const Eigen::Vector3d normal = primitive.Normal(t * direction, direction);
+  return static_cast<float>(std::min(1.0, -normal.dot(direction) / direction.norm()));
+}
+
+// 1 / |(ray_x[i], ray_y[i], 1)| for plane cosines, two at a time (std::sqrt does
+// not vectorize); Render tabulates it per pixel, TraceRays computes it per ray.
+void InverseRayNorms(const double* ray_x, const double* ray_y, int count, float* inverse_norms) {
+  const __m128d one = _mm_set1_pd(1.0);
+  int i = 0;
+  for (; i + 2 <= count; i += 2) {
+    const __m128d x = _mm_loadu_pd(ray_x + i), y = _mm_loadu_pd(ray_y + i);
+    const __m128d norm2 = _mm_add_pd(_mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(y, y)), one);
+    const __m128 inverse = _mm_cvtpd_ps(_mm_div_pd(one, _mm_sqrt_pd(norm2)));
+    _mm_storel_pi(reinterpret_cast<__m64*>(inverse_norms + i), inverse);
+  }
+  for (; i < count; ++i) {
+    inverse_norms[i] =
+        static_cast<float>(1.0 / std::sqrt(ray_x[i] * ray_x[i] + ray_y[i] * ray_y[i] + 1.0));
+  }
+}
+
+// round(z) half up for 0 <= z < 65535, else 0: as static_cast<std::uint16_t>(double(z) +
+// 0.5), but in float steps that SSE2 has (z - trunc(z) is exact); see WriteDepths.
+std::uint16_t Depth16(float z) {
+  const float kept = z < 65535.f ? z : 0.f;
+  const int whole = static_cast<int>(kept);
+  return static_cast<std::uint16_t>(whole + (kept - static_cast<float>(whole) >= 0.5f ? 1 : 0));
 }
 
 // Allocates `image` unless it already has the size and type; releases it when not
@@ -58,6 +101,152 @@ cv::Mat* Target(bool wanted, int rows, int cols, int type, cv::Mat* image) {
   }
   image->create(rows, cols, type);
   return image;
+}
+
+__m128 Select(__m128 mask, __m128 a, __m128 b) {
+  return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+}
+__m128i Select(__m128i mask, __m128i a, __m128i b) {
+  return _mm_or_si128(_mm_and_si128(mask, a), _mm_andnot_si128(mask, b));
+}
+
+// One plane against the rays (ray_x[i], ray_y[0], 1) of an image row or, with
+// kRayYPerRay, (ray_x[i], ray_y[i], 1): the nearest-so-far depth, which, ids and
+// (kCos) cosines take the plane where it is strictly nearer; kFirst overwrites them
+// instead (the first plane). Planes go in index order, so earlier ones win ties.
+// This is where a background costs, so four rays at a time in SSE2, with the
+// scalar steps of PreparedPrimitive's plane functions (same bits) and a scalar tail.
+template <bool kFirst, bool kCos, bool kRayYPerRay>
+void PlaneSpan(const PreparedPrimitive& plane, int index, const double* ray_x, const double* ray_y,
+               const float* inverse_norms, int count, float* depth, int* which, std::uint8_t* ids,
+               float* cosines) {
+  constexpr float kInfinity = std::numeric_limits<float>::infinity();
+  const double row_term = plane.PlaneRowTerm(ray_y[0]);
+  const std::uint8_t id = plane.object_id();
+  const Eigen::Vector3d& normal = plane.plane_normal();
+  const __m128d nx = _mm_set1_pd(normal.x()), ny = _mm_set1_pd(normal.y());
+  const __m128d nz = _mm_set1_pd(normal.z()), row = _mm_set1_pd(row_term);
+  const __m128 offset = _mm_set1_ps(plane.plane_offset());
+  const __m128 zero = _mm_setzero_ps(), infinity = _mm_set1_ps(kInfinity);
+  const __m128 one = _mm_set1_ps(1.f);
+  const __m128 abs_mask = _mm_castsi128_ps(_mm_set1_epi32(0x7fffffff));
+  const __m128i index4 = _mm_set1_epi32(index), nothing4 = _mm_set1_epi32(kHitNothing);
+  const __m128i id16 = _mm_set1_epi8(static_cast<char>(id));
+  // Four lanes from their denominators.
+  const auto lanes = [&](int i, __m128 denominator) {
+    __m128 t = _mm_div_ps(offset, denominator);
+    const __m128 valid = _mm_and_ps(_mm_cmpgt_ps(t, zero), _mm_cmplt_ps(t, infinity));
+    t = Select(valid, t, infinity);
+    const __m128 old_depth = kFirst ? infinity : _mm_loadu_ps(depth + i);
+    const __m128 hit = kFirst ? valid : _mm_cmplt_ps(t, old_depth);
+    _mm_storeu_ps(depth + i, Select(hit, t, old_depth));
+    const __m128i hit32 = _mm_castps_si128(hit);
+    auto* which4 = reinterpret_cast<__m128i*>(which + i);
+    _mm_storeu_si128(which4, Select(hit32, index4, kFirst ? nothing4 : _mm_loadu_si128(which4)));
+    // The four lanes' masks as bytes.
+    const __m128i hit8 = _mm_packs_epi16(_mm_packs_epi32(hit32, hit32), _mm_setzero_si128());
+    std::int32_t id_bytes = 0;
+    if (!kFirst) std::memcpy(&id_bytes, ids + i, sizeof id_bytes);
+    id_bytes = _mm_cvtsi128_si32(Select(hit8, id16, _mm_cvtsi32_si128(id_bytes)));
+    std::memcpy(ids + i, &id_bytes, sizeof id_bytes);
+    if (kCos) {
+      const __m128 cosine = _mm_min_ps(
+          _mm_mul_ps(_mm_and_ps(denominator, abs_mask), _mm_loadu_ps(inverse_norms + i)), one);
+      _mm_storeu_ps(cosines + i, Select(hit, cosine, kFirst ? zero : _mm_loadu_ps(cosines + i)));
+    }
+  };
+  int i = 0;
+  if (!kRayYPerRay && normal.x() == 0.0) {
+    // A plane parallel to the x axis (a wall facing the camera, say): the
+    // denominator is the same along the row (bar the sign of a zero, which misses
+    // either way).
+    const __m128 denominator = _mm_set1_ps(plane.PlaneDenominator(ray_x[0], row_term));
+    for (; i + 4 <= count; i += 4) lanes(i, denominator);
+  }
+  for (; i + 4 <= count; i += 4) {
+    __m128d row_low = row, row_high = row;
+    if (kRayYPerRay) {
+      row_low = _mm_add_pd(_mm_mul_pd(ny, _mm_loadu_pd(ray_y + i)), nz);
+      row_high = _mm_add_pd(_mm_mul_pd(ny, _mm_loadu_pd(ray_y + i + 2)), nz);
+    }
+    lanes(i, _mm_movelh_ps(
+                 _mm_cvtpd_ps(_mm_add_pd(_mm_mul_pd(nx, _mm_loadu_pd(ray_x + i)), row_low)),
+                 _mm_cvtpd_ps(_mm_add_pd(_mm_mul_pd(nx, _mm_loadu_pd(ray_x + i + 2)), row_high))));
+  }
+  for (; i < count; ++i) {
+    const float denominator =
+        plane.PlaneDenominator(ray_x[i], kRayYPerRay ? plane.PlaneRowTerm(ray_y[i]) : row_term);
+    const float t = plane.PlaneDepth(denominator);
+    const bool hit = t < (kFirst ? kInfinity : depth[i]);
+    depth[i] = hit ? t : (kFirst ? kInfinity : depth[i]);
+    which[i] = hit ? index : (kFirst ? kHitNothing : which[i]);
+    ids[i] = hit ? id : (kFirst ? std::uint8_t{kObjectNone} : ids[i]);
+    if (kCos) {
+      const float cosine = PreparedPrimitive::PlaneCosIncidence(denominator, inverse_norms[i]);
+      cosines[i] = hit ? cosine : (kFirst ? 0.f : cosines[i]);
+    }
+  }
+}
+
+// depth_mm (0 for +inf) and depth_16u (Depth16) of a span of depths; either may be
+// null. Eight at a time in SSE2, with Depth16's steps.
+void WriteDepths(const float* depth, int count, float* depth_mm, std::uint16_t* depth_16u) {
+  const __m128 infinity = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  const __m128 limit = _mm_set1_ps(65535.f), half = _mm_set1_ps(0.5f);
+  const __m128i bias32 = _mm_set1_epi32(32768), bias16 = _mm_set1_epi16(-32768);
+  const auto round = [&](__m128 z) {
+    const __m128 kept = _mm_and_ps(_mm_cmplt_ps(z, limit), z);
+    const __m128i whole = _mm_cvttps_epi32(kept);
+    const __m128 up = _mm_cmpge_ps(_mm_sub_ps(kept, _mm_cvtepi32_ps(whole)), half);
+    // Biased so that SSE2's signed pack keeps 0..65535.
+    return _mm_sub_epi32(_mm_sub_epi32(whole, _mm_castps_si128(up)), bias32);
+  };
+  int i = 0;
+  for (; i + 8 <= count; i += 8) {
+    const __m128 low = _mm_loadu_ps(depth + i), high = _mm_loadu_ps(depth + i + 4);
+    if (depth_mm != nullptr) {
+      _mm_storeu_ps(depth_mm + i, _mm_and_ps(_mm_cmplt_ps(low, infinity), low));
+      _mm_storeu_ps(depth_mm + i + 4, _mm_and_ps(_mm_cmplt_ps(high, infinity), high));
+    }
+    if (depth_16u != nullptr) {
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(depth_16u + i),
+                       _mm_add_epi16(_mm_packs_epi32(round(low), round(high)), bias16));
+    }
+  }
+  for (; i < count; ++i) {
+    if (depth_mm != nullptr) {
+      depth_mm[i] = depth[i] < std::numeric_limits<float>::infinity() ? depth[i] : 0.f;
+    }
+    if (depth_16u != nullptr) depth_16u[i] = Depth16(depth[i]);
+  }
+}
+
+template <bool kRayYPerRay>
+void PlanesSpan(const std::vector<PreparedPrimitive>& primitives, const std::vector<int>& planes,
+                const double* ray_x, const double* ray_y, const float* inverse_norms, int count,
+                float* depth, int* which, std::uint8_t* ids, float* cosines) {
+  for (size_t k = 0; k < planes.size(); ++k) {
+    const PreparedPrimitive& plane = primitives[planes[k]];
+    if (k == 0 && cosines != nullptr) {
+      PlaneSpan<true, true, kRayYPerRay>(plane, planes[k], ray_x, ray_y, inverse_norms, count,
+                                         depth, which, ids, cosines);
+    } else if (k == 0) {
+      PlaneSpan<true, false, kRayYPerRay>(plane, planes[k], ray_x, ray_y, inverse_norms, count,
+                                          depth, which, ids, cosines);
+    } else if (cosines != nullptr) {
+      PlaneSpan<false, true, kRayYPerRay>(plane, planes[k], ray_x, ray_y, inverse_norms, count,
+                                          depth, which, ids, cosines);
+    } else {
+      PlaneSpan<false, false, kRayYPerRay>(plane, planes[k], ray_x, ray_y, inverse_norms, count,
+                                           depth, which, ids, cosines);
+    }
+  }
+}
+
+// The mesh's hit replaces the nearest so far when it is as near or nearer (the
+// mesh wins ties); a miss (t = +inf) never does.
+inline bool MeshWins(const MeshHit& hit, float depth) {
+  return hit.t < internal::kNoMeshHit && hit.t <= depth;
 }
 
 }  // namespace
@@ -74,6 +263,7 @@ class DepthRenderer::Impl {
   void CommitVertices();
   void SetPrimitives(std::vector<Primitive> primitives);
   void Render(const RenderOutputs& outputs, RenderedFrame* frame);
+  void TraceRays(const float* points_xy, int count, RayHit* hits) const;
 
   const RenderStats& stats() const { return stats_; }
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }
@@ -81,23 +271,27 @@ class DepthRenderer::Impl {
  private:
   // Scratch and counters of one render thread, reused across frames.
   struct WorkerState {
-    std::vector<MeshHit> mesh_hits;  // kTileHeight rows of the image width
-    std::vector<int> row_primitives;
-    // Nearest hit per pixel of the row being resolved: depth, and kHitMesh,
-    // kHitNothing or the primitive's index.
-    std::vector<double> nearest;
+    std::vector<MeshHit> mesh_hits;           // kTileHeight rows of the image width
+    std::vector<int> row_planes, row_shapes;  // the row's primitives, in index order
+    // The row being resolved, per pixel: the nearest depth (+inf: nothing) and what
+    // it is (kHitMesh, kHitNothing or the primitive's index); the shapes' double
+    // depths; object ids and cosines when the frame does not want them.
+    std::vector<float> depth;
     std::vector<int> which;
+    std::vector<double> exact;
+    std::vector<std::uint8_t> ids;
+    std::vector<float> cosines;
     RenderStats stats;
   };
 
   RowTargets RowsAt(int y) const;
   void RenderRows(int worker);
   void ResolveRow(int y, const MeshHit* mesh_hits, WorkerState* state) const;
+  void ResolveShapes(int y, int x0, int x1, bool want_cosines, WorkerState* state,
+                     std::uint8_t* ids, float* cosines) const;
   void WriteRow(const RowTargets& row, int y, int x0, int x1, const MeshHit* mesh_hits,
                 WorkerState* state) const;
-
-  static constexpr int kHitMesh = -1;
-  static constexpr int kHitNothing = -2;
+  void CheckCommitted(const char* caller) const;
 
   const CameraIntrinsics intrinsics_;
   const int num_threads_;
@@ -105,6 +299,8 @@ class DepthRenderer::Impl {
   // float copies are what Embree traces.
   std::vector<double> ray_x_, ray_y_;
   std::vector<float> ray_x_float_, ray_y_float_;
+  // InverseRayNorms per pixel (row-major), for plane cosines.
+  std::vector<float> inverse_ray_norms_;
 
   std::unique_ptr<EmbreeScene> scene_;       // the mesh and its vertex buffer
   std::vector<std::uint8_t> corner_labels_;  // 3 per triangle
@@ -113,14 +309,20 @@ class DepthRenderer::Impl {
   bool committed_ = false;
   std::unique_ptr<internal::TileCoverage> coverage_;  // tiles traced for the mesh
   PixelRect mesh_bounds_;                             // pixels of those tiles
+  PointRect mesh_points_;  // image points whose rays may hit the mesh, for TraceRays
 
   std::vector<PreparedPrimitive> primitives_;
   std::vector<PixelRect> primitive_bounds_;
+  std::vector<PointRect> primitive_points_;  // for TraceRays
+  // Indices of the planes, and of the other primitives ("shapes") that can be hit
+  // at all, in index order: planes take the float fast path.
+  std::vector<int> planes_, shapes_;
 
   // Per frame, set before the render threads start and read-only while they run.
   PixelRect frame_bounds_;             // union of the mesh's and the visible primitives' bounds
   std::vector<int> frame_primitives_;  // primitives with non-empty bounds
-  cv::Mat* targets_[6] = {};  // depth_mm, depth_16u, labels, object_ids, normals, incidence
+  // depth_mm, depth_16u, labels, object_ids, normals, incidence, cos_incidence
+  cv::Mat* targets_[7] = {};
 
   std::vector<WorkerState> workers_;
   RenderStats stats_;
@@ -168,14 +370,24 @@ DepthRenderer::Impl::Impl(const CameraIntrinsics& intrinsics,
     ray_y_.push_back((y - intrinsics.cy) / intrinsics.fy);
     ray_y_float_.push_back(static_cast<float>(ray_y_.back()));
   }
+  inverse_ray_norms_.resize(static_cast<size_t>(intrinsics.width) * intrinsics.height);
+  std::vector<double> row_y(intrinsics.width);
+  for (int y = 0; y < intrinsics.height; ++y) {
+    std::fill(row_y.begin(), row_y.end(), ray_y_[y]);
+    InverseRayNorms(ray_x_.data(), row_y.data(), intrinsics.width,
+                    &inverse_ray_norms_[static_cast<size_t>(y) * intrinsics.width]);
+  }
 
   scene_ = std::make_unique<EmbreeScene>(num_vertices, indices_);
 
   workers_.resize(threads);
   for (WorkerState& worker : workers_) {
     worker.mesh_hits.resize(static_cast<size_t>(kTileHeight) * intrinsics.width);
-    worker.nearest.resize(intrinsics.width);
+    worker.depth.resize(intrinsics.width);
     worker.which.resize(intrinsics.width);
+    worker.exact.resize(intrinsics.width);
+    worker.ids.resize(intrinsics.width);
+    worker.cosines.resize(intrinsics.width);
   }
   if (threads > 1) {
     pool_ = std::make_unique<RenderThreadPool>(threads, [this](int worker) { RenderRows(worker); });
@@ -186,13 +398,14 @@ void DepthRenderer::Impl::CommitVertices() {
   if (scene_->has_mesh()) {
     ScopedFlushDenormals flush_denormals;
     scene_->Commit();
+    Eigen::Vector3d lower, upper;
+    scene_->Bounds(&lower, &upper);
     if (!coverage_->MarkMesh(scene_->vertices())) {
       // Some vertex is at or behind the camera plane: trace the BVH's whole bounds.
-      Eigen::Vector3d lower, upper;
-      scene_->Bounds(&lower, &upper);
       coverage_->MarkRect(internal::ProjectedBounds(intrinsics_, lower, upper));
     }
     mesh_bounds_ = coverage_->bounds();
+    mesh_points_ = internal::ProjectedPointBounds(intrinsics_, lower, upper);
   }
   committed_ = true;
   vertices_written_ = false;
@@ -204,26 +417,44 @@ void DepthRenderer::Impl::SetPrimitives(std::vector<Primitive> primitives) {
   }
   primitives_.clear();
   primitive_bounds_.clear();
+  primitive_points_.clear();
+  planes_.clear();
+  shapes_.clear();
   for (const Primitive& primitive : primitives) {
+    const int index = static_cast<int>(primitives_.size());
     primitives_.emplace_back(primitive);
     primitive_bounds_.push_back(primitives_.back().Bounds(intrinsics_));
+    primitive_points_.push_back(primitives_.back().PointBounds(intrinsics_));
+    const PointRect& points = primitive_points_.back();
+    if (primitives_.back().is_plane()) {
+      planes_.push_back(index);
+    } else if (points.x0 <= points.x1 && points.y0 <= points.y1) {
+      shapes_.push_back(index);
+    }
   }
   frame_primitives_.reserve(primitives_.size());
-  for (WorkerState& worker : workers_) worker.row_primitives.reserve(primitives_.size());
+  for (WorkerState& worker : workers_) {
+    worker.row_planes.reserve(primitives_.size());
+    worker.row_shapes.reserve(primitives_.size());
+  }
+}
+
+void DepthRenderer::Impl::CheckCommitted(const char* caller) const {
+  if (scene_->has_mesh() && !committed_) {
+    throw std::logic_error(std::string(caller) +
+                           ": the mesh vertices were never committed; call CommitVertices "
+                           "after writing MutableVertices()");
+  }
+  if (vertices_written_) {
+    throw std::logic_error(std::string(caller) +
+                           ": vertices were written (MutableVertices) but not committed; "
+                           "call CommitVertices first");
+  }
 }
 
 void DepthRenderer::Impl::Render(const RenderOutputs& outputs, RenderedFrame* frame) {
   if (frame == nullptr) throw std::invalid_argument("DepthRenderer::Render: frame is null");
-  if (scene_->has_mesh() && !committed_) {
-    throw std::logic_error(
-        "DepthRenderer::Render: the mesh vertices were never committed; call CommitVertices "
-        "after writing MutableVertices()");
-  }
-  if (vertices_written_) {
-    throw std::logic_error(
-        "DepthRenderer::Render: vertices were written (MutableVertices) but not committed; "
-        "call CommitVertices first");
-  }
+  CheckCommitted("DepthRenderer::Render");
   ScopedFlushDenormals flush_denormals;
   const int rows = intrinsics_.height, cols = intrinsics_.width;
   targets_[0] = Target(outputs.depth, rows, cols, CV_32F, &frame->depth_mm);
@@ -232,6 +463,7 @@ void DepthRenderer::Impl::Render(const RenderOutputs& outputs, RenderedFrame* fr
   targets_[3] = Target(outputs.object_ids, rows, cols, CV_8U, &frame->object_ids);
   targets_[4] = Target(outputs.normals, rows, cols, CV_32FC3, &frame->normals);
   targets_[5] = Target(outputs.normals, rows, cols, CV_32F, &frame->incidence);
+  targets_[6] = Target(outputs.cos_incidence, rows, cols, CV_32F, &frame->cos_incidence);
 
   frame_bounds_ = scene_->has_mesh() ? mesh_bounds_ : PixelRect{};
   frame_primitives_.clear();
@@ -265,6 +497,7 @@ RowTargets DepthRenderer::Impl::RowsAt(int y) const {
   if (targets_[3]) row.object_ids = targets_[3]->ptr<std::uint8_t>(y);
   if (targets_[4]) row.normals = targets_[4]->ptr<float>(y);
   if (targets_[5]) row.incidence = targets_[5]->ptr<float>(y);
+  if (targets_[6]) row.cos_incidence = targets_[6]->ptr<float>(y);
   return row;
 }
 
@@ -279,9 +512,10 @@ void DepthRenderer::Impl::RenderRows(int worker) {
     const bool traces_mesh = scene_->has_mesh() && !mesh_bounds_.Empty() && y0 < mesh_bounds_.y1 &&
                              y_end > mesh_bounds_.y0;
     if (traces_mesh) {
+      const bool cosines = targets_[6] != nullptr;
       state.stats.rays_cast +=
           scene_->TraceTileRow(*coverage_, y0, y_end, intrinsics_.width, ray_x_float_.data(),
-                               ray_y_float_.data(), state.mesh_hits.data());
+                               ray_y_float_.data(), cosines, state.mesh_hits.data());
     }
     for (int y = y0; y < y_end; ++y) {
       const bool row_has_mesh = traces_mesh && mesh_bounds_.ContainsRow(y);
@@ -301,66 +535,99 @@ void DepthRenderer::Impl::ResolveRow(int y, const MeshHit* mesh_hits, WorkerStat
   const int x0 = frame_bounds_.x0, x1 = frame_bounds_.x1;
   ClearSpan(row, 0, x0);
   ClearSpan(row, x1, width);
-  std::vector<int>& row_primitives = state->row_primitives;  // capacity reserved
-  row_primitives.clear();
+  std::vector<int>& row_planes = state->row_planes;  // capacities reserved
+  std::vector<int>& row_shapes = state->row_shapes;
+  row_planes.clear();
+  row_shapes.clear();
   for (int index : frame_primitives_) {
-    if (primitive_bounds_[index].ContainsRow(y)) row_primitives.push_back(index);
+    if (!primitive_bounds_[index].ContainsRow(y)) continue;
+    (primitives_[index].is_plane() ? row_planes : row_shapes).push_back(index);
   }
-  if (mesh_hits == nullptr && row_primitives.empty()) {
+  if (mesh_hits == nullptr && row_planes.empty() && row_shapes.empty()) {
     ClearSpan(row, x0, x1);
     return;
   }
-  // Nearest of the mesh and the primitives, per pixel.
-  double* nearest = state->nearest.data();
+  // Nearest of the planes, the mesh and the shapes, per pixel, in that order; ties
+  // go by rank (mesh, then primitive index) whatever the order. Object ids and
+  // cosines go straight to the frame when it wants them.
+  float* depth = state->depth.data();
   int* which = state->which.data();
-  std::fill(nearest + x0, nearest + x1, std::numeric_limits<double>::infinity());
-  std::fill(which + x0, which + x1, kHitNothing);
+  std::uint8_t* ids = row.object_ids ? row.object_ids : state->ids.data();
+  const bool want_cosines = row.cos_incidence != nullptr;
+  float* cosines = want_cosines ? row.cos_incidence : state->cosines.data();
+  if (row_planes.empty()) {
+    std::fill(depth + x0, depth + x1, std::numeric_limits<float>::infinity());
+    std::fill(which + x0, which + x1, kHitNothing);
+    std::fill(ids + x0, ids + x1, std::uint8_t{kObjectNone});
+    std::fill(cosines + x0, cosines + x1, 0.f);
+  } else {
+    const float* inverse_norms = &inverse_ray_norms_[static_cast<size_t>(y) * width + x0];
+    PlanesSpan<false>(primitives_, row_planes, &ray_x_[x0], &ray_y_[y], inverse_norms, x1 - x0,
+                      depth + x0, which + x0, ids + x0, want_cosines ? cosines + x0 : nullptr);
+  }
   if (mesh_hits != nullptr) {
     for (int x = mesh_bounds_.x0; x < mesh_bounds_.x1; ++x) {
-      if (mesh_hits[x].t != internal::kNoMeshHit) {
-        nearest[x] = mesh_hits[x].t;
-        which[x] = kHitMesh;
-      }
+      const MeshHit& hit = mesh_hits[x];
+      if (!MeshWins(hit, depth[x])) continue;
+      depth[x] = hit.t;
+      which[x] = kHitMesh;
+      ids[x] = kObjectHand;
+      cosines[x] = hit.cos_incidence;
     }
   }
-  for (int index : row_primitives) {
-    // Strictly nearer only: ties keep the mesh or the earlier primitive.
-    const int begin = std::max(primitive_bounds_[index].x0, x0);
-    const int end = std::min(primitive_bounds_[index].x1, x1);
-    if (begin < end) {
-      primitives_[index].IntersectSpan(&ray_x_[begin], ray_y_[y], end - begin, index,
-                                       nearest + begin, which + begin);
-    }
-  }
+  if (!row_shapes.empty()) ResolveShapes(y, x0, x1, want_cosines, state, ids, cosines);
   WriteRow(row, y, x0, x1, mesh_hits, state);
+}
+
+void DepthRenderer::Impl::ResolveShapes(int y, int x0, int x1, bool want_cosines,
+                                        WorkerState* state, std::uint8_t* ids,
+                                        float* cosines) const {
+  // Over the union of the shapes' spans, in double: the nearest so far, then each
+  // shape in index order.
+  int begin = x1, end = x0;
+  for (int index : state->row_shapes) {
+    begin = std::min(begin, std::max(primitive_bounds_[index].x0, x0));
+    end = std::max(end, std::min(primitive_bounds_[index].x1, x1));
+  }
+  float* depth = state->depth.data();
+  int* which = state->which.data();
+  double* exact = state->exact.data();
+  for (int x = begin; x < end; ++x) exact[x] = depth[x];
+  for (int index : state->row_shapes) {
+    const int shape_begin = std::max(primitive_bounds_[index].x0, x0);
+    const int shape_end = std::min(primitive_bounds_[index].x1, x1);
+    if (shape_begin < shape_end) {
+      primitives_[index].IntersectSpan(&ray_x_[shape_begin], ray_y_[y], shape_end - shape_begin,
+                                       index, exact + shape_begin, which + shape_begin);
+    }
+  }
+  for (int x = begin; x < end; ++x) {
+    const int hit = which[x];
+    if (hit < 0 || primitives_[hit].is_plane()) continue;
+    depth[x] = static_cast<float>(exact[x]);
+    ids[x] = primitives_[hit].object_id();
+    if (want_cosines) {
+      cosines[x] = PrimitiveCosIncidence(primitives_[hit], exact[x], ray_x_[x], ray_y_[y]);
+    }
+  }
 }
 
 void DepthRenderer::Impl::WriteRow(const RowTargets& row, int y, int x0, int x1,
                                    const MeshHit* mesh_hits, WorkerState* state) const {
-  const double* nearest = state->nearest.data();
+  const float* depth = state->depth.data();
   const int* which = state->which.data();
-  // One simple loop per image: misses write 0, and nearest is +inf exactly there.
-  std::int64_t hand_hits = 0, primitive_hits = 0;
+  // Misses write 0, and depth is +inf exactly there. Object ids and cosines are
+  // written already.
+  int hand_hits = 0, primitive_hits = 0;  // 32-bit lanes vectorize better
   for (int x = x0; x < x1; ++x) {
     hand_hits += which[x] == kHitMesh;
     primitive_hits += which[x] >= 0;
   }
   state->stats.hand_hits += hand_hits;
   state->stats.primitive_hits += primitive_hits;
-  const auto depth = [nearest](int x) {
-    return nearest[x] < std::numeric_limits<double>::infinity() ? static_cast<float>(nearest[x])
-                                                                : 0.f;
-  };
-  if (row.depth_mm) {
-    for (int x = x0; x < x1; ++x) row.depth_mm[x] = depth(x);
-  }
-  if (row.depth_16u) {
-    // Round half up; depths beyond the format read as "no measurement".
-    for (int x = x0; x < x1; ++x) {
-      const float z = depth(x);
-      row.depth_16u[x] = z < 65535.f ? static_cast<std::uint16_t>(static_cast<double>(z) + 0.5) : 0;
-    }
-  }
+  // Round half up; depths beyond the format read as "no measurement".
+  WriteDepths(depth + x0, x1 - x0, row.depth_mm ? row.depth_mm + x0 : nullptr,
+              row.depth_16u ? row.depth_16u + x0 : nullptr);
   if (row.labels) {
     for (int x = x0; x < x1; ++x) {
       std::uint8_t label = 0;
@@ -376,15 +643,8 @@ void DepthRenderer::Impl::WriteRow(const RowTargets& row, int y, int x0, int x1,
       row.labels[x] = label;
     }
   }
-  if (row.object_ids) {
-    for (int x = x0; x < x1; ++x) {
-      const int hit = which[x];
-      row.object_ids[x] = hit == kHitNothing ? std::uint8_t{kObjectNone}
-                          : hit == kHitMesh  ? std::uint8_t{kObjectHand}
-                                             : primitives_[hit].object_id();
-    }
-  }
   if (row.normals) {
+    const double* exact = state->exact.data();
     for (int x = x0; x < x1; ++x) {
       const int hit = which[x];
       const Eigen::Vector3d direction(ray_x_[x], ray_y_[y], 1.0);
@@ -394,7 +654,10 @@ void DepthRenderer::Impl::WriteRow(const RowTargets& row, int y, int x0, int x1,
         normal = Eigen::Vector3d(ng[0], ng[1], ng[2]).normalized();
         if (normal.dot(direction) > 0.0) normal = -normal;
       } else if (hit != kHitNothing) {
-        normal = primitives_[hit].Normal(nearest[x] * direction, direction);
+        // A plane's normal does not depend on the point; a shape's double depth
+        // is in exact.
+        const double t = primitives_[hit].is_plane() ? depth[x] : exact[x];
+        normal = primitives_[hit].Normal(t * direction, direction);
       }
       for (int axis = 0; axis < 3; ++axis) {
         row.normals[3 * x + axis] = static_cast<float>(normal[axis]);
@@ -402,6 +665,91 @@ void DepthRenderer::Impl::WriteRow(const RowTargets& row, int y, int x0, int x1,
       row.incidence[x] = hit == kHitNothing ? 0.f
                                             : static_cast<float>(std::acos(std::min(
                                                   1.0, -normal.dot(direction) / direction.norm())));
+    }
+  }
+}
+
+void DepthRenderer::Impl::TraceRays(const float* points_xy, int count, RayHit* hits) const {
+  if (count < 0 || (count > 0 && (points_xy == nullptr || hits == nullptr))) {
+    throw std::invalid_argument("DepthRenderer::TraceRays: bad arguments");
+  }
+  CheckCommitted("DepthRenderer::TraceRays");
+  ScopedFlushDenormals flush_denormals;
+  // Render's steps, over chunks of rays instead of image rows; the chunks live on
+  // the stack, so concurrent calls share nothing. A chunk holds whole packets.
+  constexpr int kChunk = 128;
+  alignas(64) double ray_x[kChunk], ray_y[kChunk];
+  alignas(64) float depth[kChunk], cosines[kChunk], inverse_norms[kChunk];
+  alignas(64) float directions[2 * kChunk];
+  alignas(64) int which[kChunk], traced[kChunk];
+  alignas(64) std::uint8_t ids[kChunk];
+  MeshHit mesh_hits[kChunk];
+  const double cx = intrinsics_.cx, cy = intrinsics_.cy;
+  const double fx = intrinsics_.fx, fy = intrinsics_.fy;
+  for (int first = 0; first < count; first += kChunk) {
+    const int n = std::min(kChunk, count - first);
+    const float* points = points_xy + 2 * static_cast<size_t>(first);
+    for (int i = 0; i < n; ++i) {
+      ray_x[i] = (points[2 * i] - cx) / fx;
+      ray_y[i] = (points[2 * i + 1] - cy) / fy;
+    }
+    if (planes_.empty()) {
+      std::fill(depth, depth + n, std::numeric_limits<float>::infinity());
+      std::fill(which, which + n, kHitNothing);
+      std::fill(ids, ids + n, std::uint8_t{kObjectNone});
+      std::fill(cosines, cosines + n, 0.f);
+    } else {
+      InverseRayNorms(ray_x, ray_y, n, inverse_norms);
+      PlanesSpan<true>(primitives_, planes_, ray_x, ray_y, inverse_norms, n, depth, which, ids,
+                       cosines);
+    }
+    if (scene_->has_mesh()) {
+      int num_traced = 0;
+      for (int i = 0; i < n; ++i) {
+        if (!mesh_points_.Contains(points[2 * i], points[2 * i + 1])) continue;
+        directions[2 * num_traced] = static_cast<float>(ray_x[i]);
+        directions[2 * num_traced + 1] = static_cast<float>(ray_y[i]);
+        traced[num_traced++] = i;
+      }
+      if (num_traced > 0) {
+        scene_->TraceDirections(directions, num_traced, mesh_hits);
+        scene_->ThrowIfFailed("tracing rays");
+      }
+      for (int k = 0; k < num_traced; ++k) {
+        const int i = traced[k];
+        if (!MeshWins(mesh_hits[k], depth[i])) continue;
+        depth[i] = mesh_hits[k].t;
+        which[i] = kHitMesh;
+        ids[i] = kObjectHand;
+        cosines[i] = mesh_hits[k].cos_incidence;
+      }
+    }
+    for (int i = 0; i < n && !shapes_.empty(); ++i) {
+      const double px = points[2 * i], py = points[2 * i + 1];
+      const Eigen::Vector3d direction(ray_x[i], ray_y[i], 1.0);
+      double nearest = depth[i];
+      int nearest_which = which[i];
+      for (int index : shapes_) {
+        if (!primitive_points_[index].Contains(px, py)) continue;
+        const double t = primitives_[index].Intersect(direction);
+        if (t < nearest || (t == nearest && t < std::numeric_limits<double>::infinity() &&
+                            index < nearest_which)) {
+          nearest = t;
+          nearest_which = index;
+        }
+      }
+      if (nearest_which < 0 || primitives_[nearest_which].is_plane()) continue;
+      const PreparedPrimitive& shape = primitives_[nearest_which];
+      depth[i] = static_cast<float>(nearest);
+      which[i] = nearest_which;
+      ids[i] = shape.object_id();
+      cosines[i] = PrimitiveCosIncidence(shape, nearest, ray_x[i], ray_y[i]);
+    }
+    for (int i = 0; i < n; ++i) {
+      const bool hit = depth[i] < std::numeric_limits<float>::infinity();
+      hits[first + i].z = hit ? depth[i] : 0.f;
+      hits[first + i].cos_incidence = hit ? cosines[i] : 0.f;
+      hits[first + i].object_id = ids[i];
     }
   }
 }
@@ -420,6 +768,9 @@ void DepthRenderer::SetPrimitives(std::vector<Primitive> primitives) {
 }
 void DepthRenderer::Render(const RenderOutputs& outputs, RenderedFrame* frame) {
   impl_->Render(outputs, frame);
+}
+void DepthRenderer::TraceRays(const float* points_xy, int count, RayHit* hits) const {
+  impl_->TraceRays(points_xy, count, hits);
 }
 const RenderStats& DepthRenderer::stats() const { return impl_->stats(); }
 const CameraIntrinsics& DepthRenderer::intrinsics() const { return impl_->intrinsics(); }

@@ -7,9 +7,11 @@
 //
 // Output is a pure function of the inputs: bitwise identical for any thread count.
 // The mesh is ray cast with Embree in 16-ray packets over 4 x 4 pixel tiles, only in
-// tiles its projection can cover; primitives are intersected analytically in double
-// precision. CommitVertices and Render set flush-to-zero / denormals-are-zero on the
-// calling thread while they run and restore the caller's mode afterwards.
+// tiles its projection can cover; primitives are intersected analytically, spheres,
+// boxes and capsules in double precision, planes in float (a double denominator
+// and a float division: depth within 1.5 float ulps, 1e-4 mm at 1 m). CommitVertices,
+// Render and TraceRays set flush-to-zero / denormals-are-zero on the calling thread
+// while they run and restore the caller's mode afterwards.
 //
 // Embree runs on one internal thread, so BVH builds and refits never depend on the
 // thread count. Embree 3 built with TBB (Debian's) implements that by limiting TBB's
@@ -55,22 +57,31 @@ struct Primitive {
 
 // Which images Render fills; the rest are left empty (cheaper).
 struct RenderOutputs {
-  bool depth = true;        // depth_mm and depth_16u
-  bool labels = true;       // labels
-  bool object_ids = false;  // object_ids
-  bool normals = false;     // normals and incidence
+  bool depth = true;           // depth_mm and depth_16u
+  bool labels = true;          // labels
+  bool object_ids = false;     // object_ids
+  bool normals = false;        // normals and incidence
+  bool cos_incidence = false;  // cos_incidence (cheaper than normals)
 };
 
 struct RenderedFrame {
-  cv::Mat depth_mm;    // CV_32F, z depth in mm, 0 = no hit
-  cv::Mat depth_16u;   // CV_16U, round(z) in mm (half up), 0 = no hit or z >= 65535
-  cv::Mat labels;      // CV_8U, hand part label of the hit, 0 = not hand
-  cv::Mat object_ids;  // CV_8U, ObjectId of the hit, 0 = no hit
-  cv::Mat normals;     // CV_32FC3, unit surface normal (camera frame) facing the camera,
-                       // (0, 0, 0) = no hit; the mesh's is its flat triangle normal
-  cv::Mat incidence;   // CV_32F, angle between the reversed ray and the normal, radians
-                       // in [0, pi/2]; 0 = no hit (indistinguishable from head-on:
-                       // use depth or object_ids to tell misses)
+  cv::Mat depth_mm;       // CV_32F, z depth in mm, 0 = no hit
+  cv::Mat depth_16u;      // CV_16U, round(z) in mm (half up), 0 = no hit or z >= 65535
+  cv::Mat labels;         // CV_8U, hand part label of the hit, 0 = not hand
+  cv::Mat object_ids;     // CV_8U, ObjectId of the hit, 0 = no hit
+  cv::Mat normals;        // CV_32FC3, unit surface normal (camera frame) facing the camera,
+                          // (0, 0, 0) = no hit; the mesh's is its flat triangle normal
+  cv::Mat incidence;      // CV_32F, angle between the reversed ray and the normal, radians
+                          // in [0, pi/2]; 0 = no hit (indistinguishable from head-on:
+                          // use depth or object_ids to tell misses)
+  cv::Mat cos_incidence;  // CV_32F, cosine of that angle in [0, 1]; 0 = no hit
+};
+
+// What one ray of DepthRenderer::TraceRays hit.
+struct RayHit {
+  float z = 0.f;              // z depth of the hit, mm; 0 = no hit
+  float cos_incidence = 0.f;  // cosine of the angle between the reversed ray and the normal
+  std::uint8_t object_id = kObjectNone;
 };
 
 // Work counters of the last Render, deterministic.
@@ -119,6 +130,17 @@ class DepthRenderer {
   // mesh's vertices were never committed or were written (MutableVertices) since
   // the last commit, std::runtime_error when Embree fails.
   void Render(const RenderOutputs& outputs, RenderedFrame* frame);
+
+  // Traces rays through arbitrary image points (pixel coordinates as in
+  // CameraIntrinsics::Project, also beyond the image), with the nearest-hit rules of
+  // Render: the sensor model's sub-pixel rays. A pixel centre's ray gives Render's
+  // depth, object id and cosine (bar exact ties between mesh triangles) bitwise.
+  // points_xy holds count x y pairs; give the rays of one pixel together, they are
+  // traced in packets in that order. Reads the state of the last CommitVertices and
+  // SetPrimitives; safe to call from several threads at once but not during those
+  // calls. Throws std::logic_error like Render, and std::runtime_error when Embree
+  // fails.
+  void TraceRays(const float* points_xy, int count, RayHit* hits) const;
 
   const RenderStats& stats() const;
   const CameraIntrinsics& intrinsics() const;

@@ -108,6 +108,7 @@ PreparedPrimitive::PreparedPrimitive(const Primitive& primitive) : primitive_(pr
     case Primitive::Type::kPlane:
       primitive_.normal.normalize();
       offset_ = primitive_.normal.dot(primitive_.center);
+      plane_offset_ = static_cast<float>(offset_);
       break;
     case Primitive::Type::kSphere:
       offset_ = primitive_.center.squaredNorm() - primitive_.radius * primitive_.radius;
@@ -126,13 +127,9 @@ PreparedPrimitive::PreparedPrimitive(const Primitive& primitive) : primitive_(pr
 
 double PreparedPrimitive::Intersect(const Eigen::Vector3d& direction) const {
   switch (primitive_.type) {
-    case Primitive::Type::kPlane: {
-      // Both sides are opaque, so only a ray parallel to the plane misses.
-      const double denominator = primitive_.normal.dot(direction);
-      if (denominator == 0.0) return kInfinity;
-      const double t = offset_ / denominator;
-      return t > 0.0 ? t : kInfinity;
-    }
+    case Primitive::Type::kPlane:
+      // Both sides are opaque, so only a ray parallel to the plane misses. z = 1.
+      return PlaneDepth(PlaneDenominator(direction.x(), PlaneRowTerm(direction.y())));
     case Primitive::Type::kSphere:
       return FirstPositive(BallInterval(primitive_.center, offset_, direction));
     case Primitive::Type::kBox:
@@ -145,23 +142,9 @@ double PreparedPrimitive::Intersect(const Eigen::Vector3d& direction) const {
 
 void PreparedPrimitive::IntersectSpan(const double* ray_x, double ray_y, int count, int id,
                                       double* nearest, int* which) const {
-  if (primitive_.type == Primitive::Type::kPlane) {
-    // Intersect's plane case with the row's constant part hoisted out of the loop.
-    const Eigen::Vector3d& n = primitive_.normal;
-    const double row_part = n.y() * ray_y + n.z();
-    for (int i = 0; i < count; ++i) {
-      const double denominator = n.x() * ray_x[i] + row_part;
-      const double t = offset_ / denominator;
-      if (denominator != 0.0 && t > 0.0 && t < nearest[i]) {
-        nearest[i] = t;
-        which[i] = id;
-      }
-    }
-    return;
-  }
   for (int i = 0; i < count; ++i) {
     const double t = Intersect(Eigen::Vector3d(ray_x[i], ray_y, 1.0));
-    if (t < nearest[i]) {
+    if (t < nearest[i] || (t == nearest[i] && t < kInfinity && id < which[i])) {
       nearest[i] = t;
       which[i] = id;
     }
@@ -263,22 +246,42 @@ Eigen::Vector3d PreparedPrimitive::Normal(const Eigen::Vector3d& point,
   return normal.dot(direction) > 0.0 ? Eigen::Vector3d(-normal) : normal;
 }
 
-PixelRect PreparedPrimitive::Bounds(const CameraIntrinsics& intrinsics) const {
+void PreparedPrimitive::BoundingBox(Eigen::Vector3d* lo, Eigen::Vector3d* hi) const {
   const Eigen::Vector3d radius = Eigen::Vector3d::Constant(primitive_.radius);
   switch (primitive_.type) {
     case Primitive::Type::kPlane:
-      return WholeImage(intrinsics);
+      *lo = Eigen::Vector3d::Constant(-kInfinity);
+      *hi = Eigen::Vector3d::Constant(kInfinity);
+      return;
     case Primitive::Type::kSphere:
-      return ProjectedBounds(intrinsics, primitive_.center - radius, primitive_.center + radius);
+      *lo = primitive_.center - radius;
+      *hi = primitive_.center + radius;
+      return;
     case Primitive::Type::kBox: {
       const Eigen::Vector3d extent = primitive_.rotation.cwiseAbs() * primitive_.half_extents;
-      return ProjectedBounds(intrinsics, primitive_.center - extent, primitive_.center + extent);
+      *lo = primitive_.center - extent;
+      *hi = primitive_.center + extent;
+      return;
     }
     case Primitive::Type::kCapsule:
-      return ProjectedBounds(intrinsics, primitive_.center.cwiseMin(primitive_.end) - radius,
-                             primitive_.center.cwiseMax(primitive_.end) + radius);
+      *lo = primitive_.center.cwiseMin(primitive_.end) - radius;
+      *hi = primitive_.center.cwiseMax(primitive_.end) + radius;
+      return;
   }
-  return WholeImage(intrinsics);
+}
+
+PixelRect PreparedPrimitive::Bounds(const CameraIntrinsics& intrinsics) const {
+  if (is_plane()) return WholeImage(intrinsics);
+  Eigen::Vector3d lo, hi;
+  BoundingBox(&lo, &hi);
+  return ProjectedBounds(intrinsics, lo, hi);
+}
+
+PointRect PreparedPrimitive::PointBounds(const CameraIntrinsics& intrinsics) const {
+  if (is_plane()) return {-kInfinity, -kInfinity, kInfinity, kInfinity};
+  Eigen::Vector3d lo, hi;
+  BoundingBox(&lo, &hi);
+  return ProjectedPointBounds(intrinsics, lo, hi);
 }
 
 }  // namespace handloop::sim::internal

@@ -29,13 +29,17 @@ inline constexpr int kTileHeight = 4;
 
 inline constexpr float kNoMeshHit = std::numeric_limits<float>::infinity();
 
-// Embree's answer for one pixel of the mesh's bounds.
+// Embree's answer for one pixel or ray; only t is set on a miss. No member
+// initializers, so that TraceRays' stack buffers cost nothing to declare.
 struct MeshHit {
-  float t = kNoMeshHit;  // z depth
-  unsigned triangle = 0;
-  float u = 0.f;  // barycentric weights of vertices 1 and 2
-  float v = 0.f;
-  float normal[3] = {0.f, 0.f, 0.f};  // unnormalized geometric normal
+  float t;  // z depth, kNoMeshHit on a miss
+  unsigned triangle;
+  float u;  // barycentric weights of vertices 1 and 2
+  float v;
+  float normal[3];  // unnormalized geometric normal
+  // |cos| of the angle between the normal and the traced ray (float), computed per
+  // packet where it vectorizes.
+  float cos_incidence;
 };
 
 // Collects Embree's errors. Its callback must not throw through the C API, so the
@@ -80,10 +84,18 @@ class EmbreeScene {
   // columns of coverage.bounds(), tile by tile: rays of the covered tiles go to
   // Embree, the other tiles' pixels are written as misses. Pixel (x, y) goes to
   // hits[(y - y0) * width + x]. ray_x and ray_y are the float ray directions per
-  // column and row; coverage has kTileWidth x kTileHeight tiles. Returns the number
-  // of rays traced. Embree's errors are left for ThrowIfFailed.
+  // column and row; coverage has kTileWidth x kTileHeight tiles. Hits get their
+  // cos_incidence only with `cosines`. Returns the number of rays traced. Embree's
+  // errors are left for ThrowIfFailed.
   std::int64_t TraceTileRow(const TileCoverage& coverage, int y0, int y_end, int width,
-                            const float* ray_x, const float* ray_y, MeshHit* hits) const;
+                            const float* ray_x, const float* ray_y, bool cosines,
+                            MeshHit* hits) const;
+
+  // Traces count rays of directions (x, y, 1), x y pairs in directions_xy, in
+  // packets of 16 in the order given (give neighbouring rays together). hits[i] is
+  // ray i's. Safe to call from several threads at once. Embree's errors are left for
+  // ThrowIfFailed.
+  void TraceDirections(const float* directions_xy, int count, MeshHit* hits) const;
 
   // Throws std::runtime_error if Embree reported an error since the last check.
   void ThrowIfFailed(const char* during) { errors_.ThrowIfAny(during); }

@@ -27,6 +27,39 @@ int Log2(int power_of_two) {
   return shift;
 }
 
+// The hull of the box's projected corners, grown by kBoundsMarginPixels. Returns
+// false when the box is empty or behind the camera; *unbounded when it reaches the
+// camera plane (its projection is unbounded).
+bool ProjectBox(const CameraIntrinsics& intrinsics, const Eigen::Vector3d& lo,
+                const Eigen::Vector3d& hi, bool* unbounded, double* u_min, double* v_min,
+                double* u_max, double* v_max) {
+  *unbounded = false;
+  // `!(lo <= hi)` also rejects NaN bounds.
+  if (!(lo.x() <= hi.x() && lo.y() <= hi.y() && lo.z() <= hi.z())) return false;
+  if (hi.z() <= 0.0) return false;  // hits need t = z > 0
+  if (lo.z() < kMinProjectableDepth || !lo.allFinite() || !hi.allFinite()) {
+    *unbounded = true;
+    return true;
+  }
+  // A box in front of the camera projects into the hull of its projected corners.
+  *u_min = *v_min = kInfinity;
+  *u_max = *v_max = -kInfinity;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d point((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(),
+                                (corner & 4) ? hi.z() : lo.z());
+    const Eigen::Vector2d pixel = intrinsics.Project(point);
+    *u_min = std::min(*u_min, pixel.x());
+    *u_max = std::max(*u_max, pixel.x());
+    *v_min = std::min(*v_min, pixel.y());
+    *v_max = std::max(*v_max, pixel.y());
+  }
+  *u_min -= kBoundsMarginPixels;
+  *v_min -= kBoundsMarginPixels;
+  *u_max += kBoundsMarginPixels;
+  *v_max += kBoundsMarginPixels;
+  return true;
+}
+
 }  // namespace
 
 PixelRect WholeImage(const CameraIntrinsics& intrinsics) {
@@ -41,35 +74,30 @@ PixelRect Union(const PixelRect& a, const PixelRect& b) {
 
 PixelRect ProjectedBounds(const CameraIntrinsics& intrinsics, const Eigen::Vector3d& lo,
                           const Eigen::Vector3d& hi) {
-  // `!(lo <= hi)` also rejects NaN bounds.
-  if (!(lo.x() <= hi.x() && lo.y() <= hi.y() && lo.z() <= hi.z())) return {};
-  if (hi.z() <= 0.0) return {};  // hits need t = z > 0
-  if (lo.z() < kMinProjectableDepth || !lo.allFinite() || !hi.allFinite()) {
-    return WholeImage(intrinsics);
-  }
-  // A box in front of the camera projects into the hull of its projected corners.
-  double u_min = kInfinity, u_max = -kInfinity, v_min = kInfinity, v_max = -kInfinity;
-  for (int corner = 0; corner < 8; ++corner) {
-    const Eigen::Vector3d point((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(),
-                                (corner & 4) ? hi.z() : lo.z());
-    const Eigen::Vector2d pixel = intrinsics.Project(point);
-    u_min = std::min(u_min, pixel.x());
-    u_max = std::max(u_max, pixel.x());
-    v_min = std::min(v_min, pixel.y());
-    v_max = std::max(v_max, pixel.y());
-  }
+  bool unbounded;
+  double u_min, v_min, u_max, v_max;
+  if (!ProjectBox(intrinsics, lo, hi, &unbounded, &u_min, &v_min, &u_max, &v_max)) return {};
+  if (unbounded) return WholeImage(intrinsics);
   // Pixel centres sit at integer coordinates; clamp in double before converting so
   // far off-screen boxes cannot overflow an int.
   const auto first = [](double coordinate, int size) {
-    return static_cast<int>(
-        std::clamp(std::ceil(coordinate - kBoundsMarginPixels), 0.0, static_cast<double>(size)));
+    return static_cast<int>(std::clamp(std::ceil(coordinate), 0.0, static_cast<double>(size)));
   };
   const auto end = [](double coordinate, int size) {
-    return static_cast<int>(std::clamp(std::floor(coordinate + kBoundsMarginPixels) + 1.0, 0.0,
-                                       static_cast<double>(size)));
+    return static_cast<int>(
+        std::clamp(std::floor(coordinate) + 1.0, 0.0, static_cast<double>(size)));
   };
   return {first(u_min, intrinsics.width), first(v_min, intrinsics.height),
           end(u_max, intrinsics.width), end(v_max, intrinsics.height)};
+}
+
+PointRect ProjectedPointBounds(const CameraIntrinsics& intrinsics, const Eigen::Vector3d& lo,
+                               const Eigen::Vector3d& hi) {
+  bool unbounded;
+  double u_min, v_min, u_max, v_max;
+  if (!ProjectBox(intrinsics, lo, hi, &unbounded, &u_min, &v_min, &u_max, &v_max)) return {};
+  if (unbounded) return {-kInfinity, -kInfinity, kInfinity, kInfinity};
+  return {u_min, v_min, u_max, v_max};
 }
 
 TileCoverage::TileCoverage(const CameraIntrinsics& intrinsics, int tile_width, int tile_height,
@@ -163,7 +191,43 @@ bool TileCoverage::MarkMesh(const float* vertices) {
   // Unreferenced vertices near the camera make this fail needlessly; acceptable.
   bool projectable = true;
   float* out = projected_.data();
-  for (int i = 0; i < num_vertices_; ++i, out += 4) {
+  int i = 0;
+  {
+    // Four vertices at a time, with the scalar loop's steps (same bits).
+    const __m128 fx4 = _mm_set1_ps(fx), fy4 = _mm_set1_ps(fy);
+    const __m128 cx4 = _mm_set1_ps(cx), cy4 = _mm_set1_ps(cy);
+    const __m128 margin4 = _mm_set1_ps(margin), one = _mm_set1_ps(1.f);
+    const __m128 min_depth = _mm_set1_ps(static_cast<float>(kMinProjectableDepth));
+    const __m128 sign = _mm_set1_ps(-0.f);
+    int too_near = 0;
+    for (; i + 4 <= num_vertices_; i += 4, out += 16) {
+      const float* p = vertices + 3 * static_cast<size_t>(i);
+      // x0 y0 z0 x1 | y1 z1 x2 y2 | z2 x3 y3 z3, deinterleaved.
+      const __m128 a = _mm_loadu_ps(p), b = _mm_loadu_ps(p + 4), c = _mm_loadu_ps(p + 8);
+      const __m128 x =
+          _mm_shuffle_ps(a, _mm_shuffle_ps(b, c, _MM_SHUFFLE(1, 1, 2, 2)), _MM_SHUFFLE(2, 0, 3, 0));
+      const __m128 y =
+          _mm_shuffle_ps(_mm_shuffle_ps(a, b, _MM_SHUFFLE(0, 0, 1, 1)),
+                         _mm_shuffle_ps(b, c, _MM_SHUFFLE(2, 2, 3, 3)), _MM_SHUFFLE(2, 0, 2, 0));
+      const __m128 z =
+          _mm_shuffle_ps(_mm_shuffle_ps(a, b, _MM_SHUFFLE(1, 1, 2, 2)),
+                         _mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 3, 0, 0)), _MM_SHUFFLE(2, 0, 2, 0));
+      too_near |= _mm_movemask_ps(_mm_cmplt_ps(z, min_depth));  // NaN z passes
+      const __m128 inverse_z = _mm_div_ps(one, z);
+      const __m128 u = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(fx4, x), inverse_z), cx4);
+      const __m128 v = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(fy4, y), inverse_z), cy4);
+      __m128 row0 = _mm_sub_ps(u, margin4), row1 = _mm_sub_ps(v, margin4);
+      __m128 row2 = _mm_xor_ps(_mm_add_ps(u, margin4), sign);
+      __m128 row3 = _mm_xor_ps(_mm_add_ps(v, margin4), sign);
+      _MM_TRANSPOSE4_PS(row0, row1, row2, row3);
+      _mm_storeu_ps(out, row0);
+      _mm_storeu_ps(out + 4, row1);
+      _mm_storeu_ps(out + 8, row2);
+      _mm_storeu_ps(out + 12, row3);
+    }
+    projectable = too_near == 0;
+  }
+  for (; i < num_vertices_; ++i, out += 4) {
     const float* p = vertices + 3 * static_cast<size_t>(i);
     projectable &= !(p[2] < static_cast<float>(kMinProjectableDepth));  // NaN z passes
     const float inverse_z = 1.f / p[2];
@@ -186,10 +250,19 @@ bool TileCoverage::MarkMesh(const float* vertices) {
   for (size_t patch = 0; patch + 1 < patch_starts_.size(); ++patch) {
     // _mm_min_ps keeps its second operand when the first is NaN: a NaN vertex is
     // ignored, which is safe because Embree never hits its triangles either.
-    __m128 box = start;
-    for (int k = patch_starts_[patch]; k < patch_starts_[patch + 1]; ++k) {
+    // Two chains, to overlap the min latencies.
+    __m128 box = start, other = start;
+    int k = patch_starts_[patch];
+    const int end = patch_starts_[patch + 1];
+    for (; k + 2 <= end; k += 2) {
+      box = _mm_min_ps(_mm_loadu_ps(&projected_[4 * static_cast<size_t>(patch_vertices_[k])]), box);
+      other = _mm_min_ps(_mm_loadu_ps(&projected_[4 * static_cast<size_t>(patch_vertices_[k + 1])]),
+                         other);
+    }
+    if (k < end) {
       box = _mm_min_ps(_mm_loadu_ps(&projected_[4 * static_cast<size_t>(patch_vertices_[k])]), box);
     }
+    box = _mm_min_ps(box, other);
     box = _mm_min_ps(_mm_max_ps(box, clamp_low), clamp_high);
     // ceil of all four lanes; px1 = floor(u_max + margin) = -ceil(-(u_max + margin)).
     const __m128i truncated = _mm_cvttps_epi32(box);

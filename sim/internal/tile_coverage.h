@@ -35,6 +35,23 @@ PixelRect Union(const PixelRect& a, const PixelRect& b);
 PixelRect ProjectedBounds(const CameraIntrinsics& intrinsics, const Eigen::Vector3d& lo,
                           const Eigen::Vector3d& hi);
 
+// Image points [x0, x1] x [y0, y1] in continuous pixel coordinates, not clipped to
+// the image: where DepthRenderer::TraceRays may cast rays. Empty by default.
+struct PointRect {
+  double x0 = 0.0;
+  double y0 = 0.0;
+  double x1 = -1.0;
+  double y1 = -1.0;
+
+  bool Contains(double x, double y) const { return x >= x0 && x <= x1 && y >= y0 && y <= y1; }
+};
+
+// Image points whose rays can hit something inside the box [lo, hi], as
+// ProjectedBounds but unclipped: everything when the box reaches the camera plane,
+// empty when it lies behind the camera or is empty.
+PointRect ProjectedPointBounds(const CameraIntrinsics& intrinsics, const Eigen::Vector3d& lo,
+                               const Eigen::Vector3d& hi);
+
 // Which tiles of a fixed tile grid (tile (0, 0) at pixel (0, 0)) may hold a pixel
 // whose centre ray hits a triangle mesh. The triangles are grouped once, by
 // topology alone, into small connected patches; a tile is marked when it holds a

@@ -11,44 +11,14 @@
 #include <vector>
 
 #include "sim/hand_frame_renderer.h"
-#include "sim/hand_rig.h"
-#include "sim/mesh_generator.h"
 #include "sim/skinning.h"
+#include "tools/bench/bench_scenes.h"
 
 namespace handloop::sim {
 namespace {
 
-const HandRig& DefaultRig() {
-  static const HandRig rig = BuildRig(GenerateHandMesh(HandShape(), Side::kRight), Side::kRight);
-  return rig;
-}
-
-std::vector<SceneState> PoseCycle() {
-  const HandPose open = *FindNamedPose("open");
-  const HandPose fist = *FindNamedPose("fist");
-  std::vector<SceneState> scenes;
-  constexpr int kFrames = 32;
-  for (int i = 0; i < kFrames; ++i) {
-    const double t = 0.5 - 0.5 * std::cos(2.0 * M_PI * i / kFrames);
-    SceneState scene;
-    for (int dof = 0; dof < kNumDofs; ++dof) {
-      scene.hand_pose.dofs[dof] = (1 - t) * open.dofs[dof] + t * fist.dofs[dof];
-    }
-    scene.hand_pose.dofs[2] = 400.0;
-    scene.hand_pose.dofs[5] = 0.3 * t;  // a little roll as well
-    scenes.push_back(scene);
-  }
-  return scenes;
-}
-
 void RenderClean(benchmark::State& state, int width, int height, int threads) {
-  CameraIntrinsics intrinsics;
-  intrinsics.fx *= width / 320.0;
-  intrinsics.fy *= height / 240.0;
-  intrinsics.cx = width / 2.0;
-  intrinsics.cy = height / 2.0;
-  intrinsics.width = width;
-  intrinsics.height = height;
+  const CameraIntrinsics intrinsics = ScaledIntrinsics(width, height);
   HandFrameRenderer renderer(DefaultRig(), intrinsics, threads);
   const std::vector<SceneState> scenes = PoseCycle();
   RenderOutputs outputs;  // depth and labels

@@ -83,8 +83,12 @@ sim::HandPose PlacedPose(const sim::HandPose& articulation, const SceneOptions& 
 }
 
 RenderJob MakeJob(const sim::HandRig& rig, const RigOptions& rig_options,
-                  const CameraOptions& camera, const SceneOptions& scene) {
+                  const CameraOptions& camera, const SceneOptions& scene,
+                  const sim::SensorProfile& sensor, const SensorOptions& sensor_options) {
   RenderJob job;
+  job.sensor = sensor;
+  job.seed = sensor_options.seed;
+  job.fps = sensor_options.fps;
   job.mesh_path = rig_options.mesh_path;
   job.rig = &rig;
   job.intrinsics = camera.intrinsics;
@@ -118,6 +122,7 @@ Command AddRenderCommand(CLI::App& parent) {
     RigOptions rig;
     CameraOptions camera;
     SceneOptions scene;
+    SensorOptions sensor;
     std::string pose = "open";
     std::vector<std::string> dofs;
     int frames = 1;
@@ -125,7 +130,8 @@ Command AddRenderCommand(CLI::App& parent) {
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
       "render",
-      "Render a posed hand: 16-bit depth, part labels, a shaded preview and frames.jsonl");
+      "Render a posed hand through the sensor model: 16-bit depth as the camera delivers it, "
+      "the exact depth, part labels, amplitude, a shaded preview and frames.jsonl");
   AddRigOptions(app, &options->rig, true);
   app->add_option("--pose", options->pose, "Named pose")->capture_default_str();
   app->add_option(
@@ -137,8 +143,10 @@ Command AddRenderCommand(CLI::App& parent) {
       ->check(CLI::Range(1, 1000000));
   AddCameraOptions(app, &options->camera);
   AddSceneOptions(app, &options->scene);
+  AddSensorOptions(app, &options->sensor);
   return {app, [options] {
             // Validate every input before anything is written.
+            const sim::SensorProfile sensor = ResolveSensor(options->sensor);
             sim::HandPose articulation = sim::NamedPoseOrThrow(options->pose);
             for (const std::string& assignment : options->dofs) {
               const size_t equals = assignment.find('=');
@@ -149,7 +157,8 @@ Command AddRenderCommand(CLI::App& parent) {
                                   &articulation);
             }
             const sim::HandRig rig = LoadRig(options->rig);
-            RenderJob job = MakeJob(rig, options->rig, options->camera, options->scene);
+            RenderJob job = MakeJob(rig, options->rig, options->camera, options->scene, sensor,
+                                    options->sensor);
             job.frames.assign(options->frames, MakeFrame(options->pose, articulation,
                                                          options->camera, options->scene));
             return RunJob(std::move(job), options->scene);
@@ -161,6 +170,7 @@ Command AddDemoCommand(CLI::App& parent) {
     RigOptions rig;
     CameraOptions camera;
     SceneOptions scene;
+    SensorOptions sensor;
   };
   auto options = std::make_shared<Options>();
   options->rig.mesh_path = DefaultMeshPath();
@@ -171,13 +181,17 @@ Command AddDemoCommand(CLI::App& parent) {
   AddRigOptions(app, &options->rig, false);
   AddCameraOptions(app, &options->camera);
   AddSceneOptions(app, &options->scene);
+  AddSensorOptions(app, &options->sensor);
   app->get_option("--out")->required(false)->capture_default_str();
   app->get_option("--mesh")->capture_default_str();
   app->get_option("--wall-mm")->capture_default_str();
   return {app, [options] {
+            const sim::SensorProfile sensor = ResolveSensor(options->sensor);
             const sim::HandRig rig = LoadRig(options->rig);
-            RenderJob job = MakeJob(rig, options->rig, options->camera, options->scene);
+            RenderJob job = MakeJob(rig, options->rig, options->camera, options->scene, sensor,
+                                    options->sensor);
             job.contact_sheet = true;
+            job.sensor_sheet = true;
             for (const std::string& name : sim::NamedPoseNames()) {
               job.frames.push_back(
                   MakeFrame(name, sim::NamedPoseOrThrow(name), options->camera, options->scene));

@@ -12,6 +12,7 @@
 #include "sim/input_error.h"
 #include "sim/preview.h"
 #include "sim/rig_io.h"
+#include "sim/simulated_camera.h"
 
 namespace handloop::cli {
 namespace {
@@ -46,8 +47,9 @@ nlohmann::json MatrixJson(const Eigen::Isometry3d& transform) {
   return rows;
 }
 
-nlohmann::json FrameJson(const RenderJob& job, int index, const sim::FrameGroundTruth& truth) {
+nlohmann::json FrameJson(const RenderJob& job, int index, const sim::CapturedFrame& captured) {
   const RenderFrame& frame = job.frames[index];
+  const sim::FrameGroundTruth& truth = captured.truth;
   nlohmann::json keypoints_camera = nlohmann::json::array();
   nlohmann::json keypoints_pixels = nlohmann::json::array();
   for (int k = 0; k < sim::kNumKeypoints; ++k) {
@@ -56,10 +58,20 @@ nlohmann::json FrameJson(const RenderJob& job, int index, const sim::FrameGround
     keypoints_pixels.push_back({truth.keypoints_pixels[k].x(), truth.keypoints_pixels[k].y()});
   }
   const sim::CameraIntrinsics& in = job.intrinsics;
+  const bool delivered = captured.sensor.delivered;
+  const std::string name = FrameFileName(index);
   return {{"frame", index},
-          {"depth", "depth/" + FrameFileName(index)},
-          {"labels", "labels/" + FrameFileName(index)},
-          {"preview", "preview/" + FrameFileName(index)},
+          {"time", index / job.fps},
+          {"timestamp", captured.sensor.timestamp},
+          {"delivered", delivered},
+          {"depth", delivered ? nlohmann::json("depth/" + name) : nlohmann::json()},
+          {"depth_ideal", "depth_ideal/" + name},
+          {"amplitude", delivered ? nlohmann::json("amplitude/" + name) : nlohmann::json()},
+          {"amplitude_scale", kAmplitudeScale},
+          {"labels", "labels/" + name},
+          {"preview", "preview/" + name},
+          {"sensor", nlohmann::json::parse(sim::SensorProfileJson(job.sensor))},
+          {"seed", job.seed},
           {"mesh", job.mesh_path},
           {"units", "mm, rad; keypoints in the common 21-point order"},
           {"pose_world", PoseJson(frame.pose_name, frame.scene.hand_pose)},
@@ -89,6 +101,41 @@ cv::Mat ContactSheet(const std::vector<cv::Mat>& previews, const std::vector<std
                 cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
   }
   return sheet;
+}
+
+// Frame 0 through every built-in profile, side by side: depth colour-mapped over the
+// frame's hand depth range, and below it what the sensor dropped.
+cv::Mat SensorSheet(const RenderJob& job) {
+  std::vector<cv::Mat> columns;
+  for (const std::string& name : sim::BuiltInSensorProfiles()) {
+    const sim::SensorProfile profile = sim::LoadSensorProfile(name);
+    sim::SimulatedCamera camera(*job.rig, job.intrinsics, profile.parameters, job.seed,
+                                job.threads);
+    sim::CapturedFrame captured;
+    // A profile with frame drops may drop frame 0: take the first delivered one.
+    for (std::uint32_t index = 0; index < 100; ++index) {
+      camera.Capture(job.frames.front().scene, index, index / job.fps, &captured);
+      if (captured.sensor.delivered) break;
+    }
+    cv::Mat depth = sim::ColorizeDepth(captured.sensor.depth, 300.0, 750.0);
+    cv::Mat status = sim::MakeStatusImage(captured.sensor);
+    cv::putText(depth, name + ": depth 300-750 mm", cv::Point(6, 16), cv::FONT_HERSHEY_SIMPLEX,
+                0.45, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    cv::putText(status, name + ": dropped pixels", cv::Point(6, 16), cv::FONT_HERSHEY_SIMPLEX,
+                0.45, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    cv::Mat column;
+    cv::vconcat(depth, status, column);
+    columns.push_back(column);
+  }
+  cv::Mat sheet;
+  cv::hconcat(columns, sheet);
+  return sheet;
+}
+
+cv::Mat AmplitudeImage(const cv::Mat& amplitude) {
+  cv::Mat scaled;
+  amplitude.convertTo(scaled, CV_16U, kAmplitudeScale);  // rounds and saturates
+  return scaled;
 }
 
 }  // namespace
@@ -179,25 +226,65 @@ Eigen::Isometry3d CameraFromWorld(const CameraOptions& options) {
   return world_from_camera.inverse();
 }
 
+void AddSensorOptions(CLI::App* app, SensorOptions* options) {
+  std::string profiles;
+  for (const std::string& name : sim::BuiltInSensorProfiles()) {
+    profiles += (profiles.empty() ? "" : ", ") + name;
+  }
+  app->add_option("--sensor", options->profile,
+                  "Sensor profile: " + profiles + ", or a profile YAML file")
+      ->capture_default_str();
+  app->add_option("--sensor-set", options->settings,
+                  "Override one sensor key, KEY=VALUE (repeatable; keys in sim/README.md)");
+  app->add_option("--seed", options->seed, "Seed of the sensor's noise")->capture_default_str();
+  app->add_option("--fps", options->fps, "Frame rate: frame i is taken at i / fps seconds")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 10000.0));
+}
+
+sim::SensorProfile ResolveSensor(const SensorOptions& options) {
+  sim::SensorProfile profile = sim::LoadSensorProfile(options.profile);
+  for (const std::string& setting : options.settings) {
+    const size_t equals = setting.find('=');
+    if (equals == std::string::npos) {
+      throw sim::InputError("--sensor-set '" + setting + "': expected KEY=VALUE");
+    }
+    try {
+      sim::SetSensorKey(setting.substr(0, equals), setting.substr(equals + 1), &profile);
+    } catch (const sim::InputError& error) {
+      throw sim::InputError("--sensor-set '" + setting + "': " + error.what());
+    }
+  }
+  return profile;
+}
+
 void WriteRenderJob(const RenderJob& job, const StagedDirectory& output) {
-  sim::HandFrameRenderer renderer(*job.rig, job.intrinsics, job.threads);
-  sim::RenderOutputs outputs;
-  outputs.object_ids = true;
-  outputs.normals = true;
+  sim::SimulatedCamera camera(*job.rig, job.intrinsics, job.sensor.parameters, job.seed,
+                              job.threads);
   const auto depth_dir = output.Subdirectory("depth");
+  const auto ideal_dir = output.Subdirectory("depth_ideal");
   const auto labels_dir = output.Subdirectory("labels");
   const auto preview_dir = output.Subdirectory("preview");
+  const auto amplitude_dir = output.Subdirectory("amplitude");
   std::ofstream frames(output.path() / "frames.jsonl");
-  sim::RenderedFrame frame;
+  sim::CapturedFrame captured;
   std::vector<cv::Mat> previews;
   std::vector<std::string> names;
   for (int index = 0; index < static_cast<int>(job.frames.size()); ++index) {
-    const sim::FrameGroundTruth truth = renderer.Render(job.frames[index].scene, outputs, &frame);
-    WritePng(depth_dir / FrameFileName(index), frame.depth_16u);
-    WritePng(labels_dir / FrameFileName(index), frame.labels);
-    const cv::Mat preview = sim::MakePreview(frame);
-    WritePng(preview_dir / FrameFileName(index), preview);
-    frames << FrameJson(job, index, truth).dump() << "\n";
+    const std::string name = FrameFileName(index);
+    camera.Capture(job.frames[index].scene, static_cast<std::uint32_t>(index), index / job.fps,
+                   &captured);
+    if (captured.sensor.delivered) {
+      WritePng(depth_dir / name, captured.sensor.depth);
+      WritePng(amplitude_dir / name, AmplitudeImage(captured.sensor.amplitude));
+      WritePng(amplitude_dir / (name.substr(0, 6) + "_status.png"),
+               sim::MakeStatusImage(captured.sensor));
+    }
+    WritePng(ideal_dir / name, captured.ideal.depth_16u);
+    WritePng(labels_dir / name, captured.ideal.labels);
+    const cv::Mat preview = sim::MakePreview(captured.ideal);
+    WritePng(preview_dir / name, preview);
+    frames << FrameJson(job, index, captured).dump() << "\n";
     if (job.contact_sheet) {
       previews.push_back(preview);
       names.push_back(job.frames[index].pose_name);
@@ -205,6 +292,9 @@ void WriteRenderJob(const RenderJob& job, const StagedDirectory& output) {
   }
   if (job.contact_sheet && !previews.empty()) {
     WritePng(output.path() / "contact_sheet.png", ContactSheet(previews, names));
+  }
+  if (job.sensor_sheet && !job.frames.empty()) {
+    WritePng(output.path() / "sensor_sheet.png", SensorSheet(job));
   }
   frames.close();
   if (!frames)

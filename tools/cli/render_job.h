@@ -3,12 +3,14 @@
 #define HANDLOOP_TOOLS_CLI_RENDER_JOB_H_
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
 #include <string>
 #include <vector>
 
 #include "sim/camera.h"
 #include "sim/hand_frame_renderer.h"
 #include "sim/hand_rig.h"
+#include "sim/sensor_parameters.h"
 #include "tools/cli/staged_directory.h"
 
 namespace handloop::cli {
@@ -32,6 +34,17 @@ struct CameraOptions {
 void AddCameraOptions(CLI::App* app, CameraOptions* options);
 Eigen::Isometry3d CameraFromWorld(const CameraOptions& options);
 
+// The sensor model: a profile, overrides and the seed of its noise.
+struct SensorOptions {
+  std::string profile = "senz3d";
+  std::vector<std::string> settings;  // KEY=VALUE
+  std::uint64_t seed = 1;
+  double fps = 60.0;  // frame i is taken at i / fps seconds
+};
+void AddSensorOptions(CLI::App* app, SensorOptions* options);
+// The profile with the overrides applied; InputError naming the option otherwise.
+sim::SensorProfile ResolveSensor(const SensorOptions& options);
+
 // "A,B,..." -> exactly count numbers; InputError naming the option otherwise.
 std::vector<double> ParseNumberList(const std::string& text, size_t count,
                                     const std::string& option);
@@ -49,13 +62,23 @@ struct RenderJob {
   sim::CameraIntrinsics intrinsics;
   std::vector<RenderFrame> frames;
   int threads = 1;
+  sim::SensorProfile sensor;
+  std::uint64_t seed = 1;
+  double fps = 60.0;
   bool contact_sheet = false;  // also write contact_sheet.png: every preview, captioned
+  bool sensor_sheet = false;   // also write sensor_sheet.png: frame 0 through each profile
 };
 
-// Writes depth/NNNNNN.png (16-bit mm), labels/NNNNNN.png, preview/NNNNNN.png and
-// frames.jsonl (one JSON object per frame) into the staged directory, and
-// contact_sheet.png if asked.
+// Writes per frame, into the staged directory: depth/NNNNNN.png (16-bit mm, what the
+// sensor delivers; absent for a dropped frame), depth_ideal/NNNNNN.png (the exact
+// render), labels/NNNNNN.png, preview/NNNNNN.png, amplitude/NNNNNN.png (16-bit,
+// kAmplitudeScale per unit) and amplitude/NNNNNN_status.png (what was dropped, and
+// why), and frames.jsonl (one JSON object per frame, with the sensor profile); plus
+// contact_sheet.png and sensor_sheet.png if asked.
 void WriteRenderJob(const RenderJob& job, const StagedDirectory& output);
+
+// amplitude/NNNNNN.png holds round(amplitude * kAmplitudeScale), saturated at 65535.
+inline constexpr double kAmplitudeScale = 10000.0;
 
 }  // namespace handloop::cli
 

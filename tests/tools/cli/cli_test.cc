@@ -82,7 +82,9 @@ TEST_F(CliTest, RenderWritesDepthLabelsPreviewAndFrames) {
   const std::string out = dir_ + "/render";
   const RunResult result =
       RunHandloop("render --mesh " + mesh_ +
-                  " --pose fist --dof index_mcp_flex=10 --frames 2 --wall-mm 600 --out " + out);
+                  " --pose fist --dof index_mcp_flex=10 --frames 2 --wall-mm 600 --sensor ideal"
+                  " --out " +
+                  out);
   ASSERT_EQ(result.exit_code, 0) << result.output;
   for (const char* file :
        {"depth/000000.png", "depth/000001.png", "labels/000001.png", "preview/000000.png"}) {
@@ -93,7 +95,9 @@ TEST_F(CliTest, RenderWritesDepthLabelsPreviewAndFrames) {
   EXPECT_EQ(depth.cols, 320);
   double min_depth = 0, max_depth = 0;
   cv::minMaxLoc(depth, &min_depth, &max_depth);
-  EXPECT_EQ(max_depth, 600);  // the wall
+  EXPECT_EQ(max_depth, 600);  // the wall, exactly: the ideal sensor adds nothing
+  const cv::Mat ideal = cv::imread(out + "/depth_ideal/000000.png", cv::IMREAD_UNCHANGED);
+  EXPECT_EQ(cv::countNonZero(ideal != depth), 0);
   const cv::Mat labels = cv::imread(out + "/labels/000000.png", cv::IMREAD_UNCHANGED);
   EXPECT_GT(cv::countNonZero(labels), 200);
   std::ifstream frames(out + "/frames.jsonl");
@@ -166,6 +170,72 @@ TEST_F(CliTest, BadInputGivesOneMessageExitTwoAndNoOutput) {
   ExpectBadInput("--mesh " + dir_ + "/duplicated.glb", "both map to joint 'index_mcp'");
   std::ofstream(dir_ + "/corrupt.glb") << "glTF this is not";
   ExpectBadInput("--mesh " + dir_ + "/corrupt.glb", "corrupt.glb': cannot read");
+}
+
+TEST_F(CliTest, RenderAppliesTheSensorModelAndRecordsTheProfile) {
+  const std::string out = dir_ + "/sensor";
+  const RunResult result =
+      RunHandloop("render --mesh " + mesh_ +
+                  " --frames 2 --wall-mm 600 --sensor senz3d"
+                  " --sensor-set depth_noise_mm_at_300mm=2 --sensor-set invalid_codes=depthsense"
+                  " --seed 9 --out " +
+                  out);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  const cv::Mat first = cv::imread(out + "/depth/000000.png", cv::IMREAD_UNCHANGED);
+  const cv::Mat second = cv::imread(out + "/depth/000001.png", cv::IMREAD_UNCHANGED);
+  const cv::Mat ideal = cv::imread(out + "/depth_ideal/000000.png", cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(first.type(), CV_16U);
+  // Noise: the measured depth differs from the exact one, and from frame to frame.
+  EXPECT_GT(cv::countNonZero(first != ideal), 10000);
+  EXPECT_GT(cv::countNonZero(first != second), 10000);
+  const cv::Mat amplitude = cv::imread(out + "/amplitude/000000.png", cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(amplitude.type(), CV_16U);
+  // The wall at 600 mm, albedo 0.8: amplitude 0.8 cos (300 / range)^2 = 0.2 / |d|^3
+  // for the ray d = ((x - cx) / fx, (y - cy) / fy, 1), at scale 10000; noise sigma 100,
+  // so the mean of 40 pixels is within 5 * 100 / sqrt(40) of it.
+  double measured = 0.0, expected = 0.0;
+  for (int x = 0; x < 40; ++x) {
+    const double dx = (x - 160.0) / 224.502, dy = (5 - 120.0) / 230.494;
+    measured += amplitude.at<std::uint16_t>(5, x) / 40.0;
+    expected += 2000.0 / std::pow(1.0 + dx * dx + dy * dy, 1.5) / 40.0;
+  }
+  EXPECT_NEAR(measured, expected, 5.0 * 100.0 / std::sqrt(40.0));
+  EXPECT_TRUE(fs::exists(out + "/amplitude/000000_status.png"));
+  std::ifstream frames(out + "/frames.jsonl");
+  std::string line;
+  ASSERT_TRUE(std::getline(frames, line));
+  const auto frame = nlohmann::json::parse(line);
+  EXPECT_EQ(frame["sensor"]["name"], "senz3d");
+  EXPECT_EQ(frame["sensor"]["parameters"]["depth_noise_mm_at_300mm"], 2.0);
+  EXPECT_EQ(frame["sensor"]["overrides"].size(), 2u);
+  EXPECT_EQ(frame["seed"], 9);
+  EXPECT_EQ(frame["delivered"], true);
+  // The same seed gives the same bytes; another seed other noise.
+  const std::string again = dir_ + "/again";
+  ASSERT_EQ(
+      RunHandloop("render --mesh " + mesh_ +
+                  " --frames 1 --wall-mm 600 --sensor senz3d"
+                  " --sensor-set depth_noise_mm_at_300mm=2 --sensor-set invalid_codes=depthsense"
+                  " --seed 9 --threads 2 --out " +
+                  again)
+          .exit_code,
+      0);
+  EXPECT_EQ(
+      cv::countNonZero(cv::imread(again + "/depth/000000.png", cv::IMREAD_UNCHANGED) != first), 0);
+}
+
+TEST_F(CliTest, BadSensorInputIsRefused) {
+  ExpectBadInput("--mesh " + mesh_ + " --sensor kinect", "unknown sensor profile 'kinect'");
+  ExpectBadInput("--mesh " + mesh_ + " --sensor-set gain=2", "unknown sensor key 'gain'");
+  ExpectBadInput("--mesh " + mesh_ + " --sensor-set depth_noise_mm_at_300mm=-1",
+                 "sensor key 'depth_noise_mm_at_300mm': value -1 is outside [0, 50]");
+  ExpectBadInput("--mesh " + mesh_ + " --sensor-set supersample=0",
+                 "sensor key 'supersample': value 0 is outside [1, 8]");
+  ExpectBadInput("--mesh " + mesh_ + " --sensor-set supersample", "expected KEY=VALUE");
+  ExpectBadInput("--mesh " + mesh_ + " --seed minus", "--seed");
+  std::ofstream(dir_ + "/profile.yaml") << "parameters:\n  footprint_px: 7\n";
+  ExpectBadInput("--mesh " + mesh_ + " --sensor " + dir_ + "/profile.yaml",
+                 "profile.yaml:2: sensor key 'footprint_px': value 7 is outside");
 }
 
 TEST_F(CliTest, MeshRefusesBadShapeKeysAndWritesNothing) {

@@ -1,0 +1,129 @@
+#include "sim/internal/tof_returns.h"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "sim/random.h"
+
+namespace handloop::sim::internal {
+namespace {
+
+constexpr double kSpeedOfLightMmPerSecond = 299792458.0e3;
+
+// Object and depth of a pixel in one integer: the object id above bit 20, z in
+// 1/8 mm below it. Two keys differ by more than 8 * step_mm exactly when the pixels
+// lie on different objects or (to 1/8 mm) more than step_mm apart, so the edge test
+// is one integer comparison that vectorizes.
+constexpr float kKeyUnitsPerMm = 8.f;
+constexpr std::int32_t kKeyDepthLimit = (1 << 20) - 1;
+
+void DepthKeys(const float* depth, const std::uint8_t* ids, int width, std::int32_t* keys) {
+  for (int x = 0; x < width; ++x) {
+    const std::int32_t z = static_cast<std::int32_t>(
+        std::min(depth[x] * kKeyUnitsPerMm, static_cast<float>(kKeyDepthLimit)));
+    keys[x] = (static_cast<std::int32_t>(ids[x]) << 20) | z;
+  }
+}
+
+// ORs into edge_row a 1 where key x of one row and key x + dx of another differ by
+// more than the threshold.
+void MarkDifferences(const std::int32_t* keys, const std::int32_t* other, int dx, int width,
+                     std::int32_t threshold, std::uint8_t* edge_row) {
+  const int begin = std::max(0, -dx), end = std::min(width, width - dx);
+  for (int x = begin; x < end; ++x) {
+    const std::int32_t difference = keys[x] - other[x + dx];
+    edge_row[x] |= static_cast<std::uint8_t>((difference > threshold) | (difference < -threshold));
+  }
+}
+
+}  // namespace
+
+ReturnModel::ReturnModel(const CameraIntrinsics& intrinsics, const SensorParameters& parameters)
+    : intrinsics_(intrinsics),
+      phase_per_mm_(4.0 * M_PI * parameters.modulation_mhz * 1e6 / kSpeedOfLightMmPerSecond) {
+  albedo_.fill(static_cast<float>(parameters.albedo_occluder));
+  albedo_[kObjectNone] = 0.f;
+  albedo_[kObjectHand] = static_cast<float>(parameters.albedo_hand);
+  albedo_[kObjectBackground] = static_cast<float>(parameters.albedo_background);
+}
+
+double ReturnModel::Range(double px, double py, double z) const {
+  const double dx = (px - intrinsics_.cx) / intrinsics_.fx;
+  const double dy = (py - intrinsics_.cy) / intrinsics_.fy;
+  return z * std::sqrt(dx * dx + dy * dy + 1.0);
+}
+
+double ReturnModel::RangeOfPhase(double phase) const {
+  double wrapped = std::fmod(phase, 2.0 * M_PI);
+  if (wrapped < 0.0) wrapped += 2.0 * M_PI;
+  return wrapped / phase_per_mm_;
+}
+
+void AddReturn(const ReturnModel& model, double range_mm, double amplitude, Phasor* phasor) {
+  const double phase = model.Phase(range_mm);
+  phasor->re += amplitude * std::cos(phase);
+  phasor->im += amplitude * std::sin(phase);
+}
+
+Phasor MixSubRays(const ReturnModel& model, const float* points_xy, const RayHit* hits, int count) {
+  Phasor sum;
+  const double weight = 1.0 / count;
+  for (int i = 0; i < count; ++i) {
+    const RayHit& hit = hits[i];
+    if (hit.object_id == kObjectNone) continue;
+    const double range = model.Range(points_xy[2 * i], points_xy[2 * i + 1], hit.z);
+    const double amplitude =
+        model.Amplitude(hit.object_id, hit.cos_incidence, static_cast<float>(range * range));
+    AddReturn(model, range, weight * amplitude, &sum);
+  }
+  return sum;
+}
+
+void FootprintPoints(int x, int y, int n, double footprint_px, double shift_x, double shift_y,
+                     std::uint64_t seed, std::uint32_t frame, std::uint32_t pixel,
+                     std::uint32_t sample, float* points_xy) {
+  const double cell = footprint_px / n;
+  const double left = x + shift_x - 0.5 * footprint_px;
+  const double top = y + shift_y - 0.5 * footprint_px;
+  std::array<std::uint32_t, 4> bits{};
+  for (int c = 0; c < n * n; ++c) {
+    // Four cells per draw: 16 bits each for x and y within the cell.
+    if (c % 4 == 0) {
+      bits = RandomBits(seed, RandomStream::kSensorSubpixelJitter, frame, pixel,
+                        sample * 16u + static_cast<std::uint32_t>(c / 4));
+    }
+    const std::uint32_t word = bits[c % 4];
+    const double u = ((word & 0xFFFFu) + 0.5) / 65536.0;
+    const double v = ((word >> 16) + 0.5) / 65536.0;
+    points_xy[2 * c] = static_cast<float>(left + (c % n + u) * cell);
+    points_xy[2 * c + 1] = static_cast<float>(top + (c / n + v) * cell);
+  }
+}
+
+int MarkEdgePixels(const cv::Mat& depth_mm, const cv::Mat& object_ids, int y, float step_mm,
+                   std::uint8_t* edge_row) {
+  const int width = depth_mm.cols;
+  thread_local std::vector<std::int32_t> keys;
+  keys.resize(3 * static_cast<size_t>(width));
+  std::int32_t* rows[3] = {nullptr, keys.data() + width, nullptr};
+  for (int k = 0; k < 3; ++k) {
+    const int row = y - 1 + k;
+    if (row < 0 || row >= depth_mm.rows) continue;
+    rows[k] = keys.data() + static_cast<size_t>(k) * width;
+    DepthKeys(depth_mm.ptr<float>(row), object_ids.ptr<std::uint8_t>(row), width, rows[k]);
+  }
+  const std::int32_t threshold = static_cast<std::int32_t>(step_mm * kKeyUnitsPerMm);
+  std::fill(edge_row, edge_row + width, std::uint8_t{0});
+  MarkDifferences(rows[1], rows[1], -1, width, threshold, edge_row);
+  MarkDifferences(rows[1], rows[1], 1, width, threshold, edge_row);
+  for (int k : {0, 2}) {
+    if (rows[k] == nullptr) continue;
+    for (int dx = -1; dx <= 1; ++dx) MarkDifferences(rows[1], rows[k], dx, width, threshold, edge_row);
+  }
+  int marked = 0;
+  for (int x = 0; x < width; ++x) marked += edge_row[x];
+  return marked;
+}
+
+}  // namespace handloop::sim::internal
