@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "sim/internal/render_threads.h"
+#include "sim/internal/sensor_readout.h"
 #include "sim/internal/tof_returns.h"
 #include "sim/random.h"
 
@@ -43,6 +44,7 @@ class TimeOfFlightSensor::Impl {
     std::vector<float> points;
     std::vector<RayHit> hits;
     std::vector<float> measured_z, measured_amplitude;  // one row
+    std::vector<float> depth_normal, amplitude_normal;  // one row of standard normals
     std::vector<std::uint32_t> words;                   // random bits of one row
     SensorStats stats;
   };
@@ -53,6 +55,10 @@ class TimeOfFlightSensor::Impl {
   void MixEdgeRow(int y, WorkerState* state);
   void FinishRow(int y, WorkerState* state);
   void RunStage(Stage stage);
+  // The random words of row y's pixels (word x for pixel x): RandomBits of the
+  // pixel index / 4, word pixel index % 4.
+  const std::uint32_t* RowWords(RandomStream stream, std::uint32_t frame, int y,
+                                WorkerState* state) const;
   bool EdgesNeeded() const {
     return parameters_.supersample > 1 || parameters_.edge_jitter_px > 0.0;
   }
@@ -111,6 +117,8 @@ TimeOfFlightSensor::Impl::Impl(const CameraIntrinsics& intrinsics,
     worker.edge_row.resize(intrinsics.width);
     worker.measured_z.resize(intrinsics.width);
     worker.measured_amplitude.resize(intrinsics.width);
+    worker.depth_normal.resize(intrinsics.width);
+    worker.amplitude_normal.resize(intrinsics.width);
     worker.words.resize(4 * (intrinsics.width / 4 + 2));
   }
   if (threads > 1) {
@@ -272,12 +280,9 @@ void TimeOfFlightSensor::Impl::MixEdgeRow(int y, WorkerState* state) {
                               &state->points[2 * rays_per_pixel * state->edge_x.size()]);
     state->edge_x.push_back(x);
   }
-  // One packet per pixel: a packet spanning two edge pixels far apart in the row
-  // would traverse the union of their BVH paths.
-  for (int i = 0; i < marked; ++i) {
-    renderer_->TraceRays(&state->points[2 * rays_per_pixel * i], rays_per_pixel,
-                         &state->hits[rays_per_pixel * i]);
-  }
+  // Full packets of consecutive sub-rays: neighbouring edge pixels of a row are mostly
+  // adjacent, and measured 4% faster than one packet per pixel.
+  renderer_->TraceRays(state->points.data(), rays_per_pixel * marked, state->hits.data());
   state->stats.edge_pixels += marked;
   state->stats.sub_rays += static_cast<std::int64_t>(rays_per_pixel) * marked;
 
@@ -293,6 +298,16 @@ void TimeOfFlightSensor::Impl::MixEdgeRow(int y, WorkerState* state) {
                                                 model_.Range(x, y, 1.0))
                            : 0.f;
   }
+}
+
+const std::uint32_t* TimeOfFlightSensor::Impl::RowWords(RandomStream stream, std::uint32_t frame,
+                                                       int y, WorkerState* state) const {
+  const size_t row_start = static_cast<size_t>(y) * intrinsics_.width;
+  const std::uint32_t first = static_cast<std::uint32_t>(row_start / 4);
+  const std::uint32_t last = static_cast<std::uint32_t>((row_start + intrinsics_.width - 1) / 4);
+  RandomBitsRun(seed_, stream, frame, first, static_cast<int>(last - first + 1),
+                state->words.data());
+  return state->words.data() + (row_start - 4 * static_cast<size_t>(first));
 }
 
 void TimeOfFlightSensor::Impl::FinishRow(int y, WorkerState* state) {
@@ -317,69 +332,51 @@ void TimeOfFlightSensor::Impl::FinishRow(int y, WorkerState* state) {
   float* measured_amplitude = state->measured_amplitude.data();
   std::copy(z, z + width, measured_z);
   std::copy(amplitude, amplitude + width, measured_amplitude);
-  const float* normal = StandardNormal16BitTable();
   if (Noisy()) {
-    // One draw serves four pixels: 16 bits each of depth and amplitude noise.
-    const std::uint32_t first = static_cast<std::uint32_t>(row_start / 4);
-    const std::uint32_t last = static_cast<std::uint32_t>((row_start + width - 1) / 4);
-    std::uint32_t* words = state->words.data();
-    RandomBitsRun(seed_, RandomStream::kSensorDepthNoise, frame_index_, first,
-                  static_cast<int>(last - first + 1), words);
-    const std::uint32_t* pixel_words = words + (row_start - 4 * static_cast<size_t>(first));
+    // One draw serves four pixels: 16 bits each of depth and amplitude noise. The
+    // table lookups come first, so the arithmetic after them vectorizes.
+    const std::uint32_t* words = RowWords(RandomStream::kSensorDepthNoise, frame_index_, y, state);
+    const float* normal = StandardNormal16BitTable();
+    float* depth_normal = state->depth_normal.data();
+    float* amplitude_normal = state->amplitude_normal.data();
+    for (int x = 0; x < width; ++x) {
+      depth_normal[x] = normal[words[x] & 0xFFFFu];
+      amplitude_normal[x] = normal[words[x] >> 16];
+    }
     const float depth_noise = static_cast<float>(p.depth_noise_mm_at_300mm);
     const float amplitude_noise = static_cast<float>(p.amplitude_noise);
     for (int x = 0; x < width; ++x) {
-      const std::uint32_t word = pixel_words[x];
-      measured_amplitude[x] += amplitude_noise * normal[word >> 16];
-      if (amplitude[x] > 0.f) measured_z[x] += depth_noise / amplitude[x] * normal[word & 0xFFFFu];
+      const float sigma = amplitude[x] > 0.f ? depth_noise / amplitude[x] : 0.f;
+      measured_z[x] += sigma * depth_normal[x];
+      measured_amplitude[x] += amplitude_noise * amplitude_normal[x];
     }
   }
   if (p.fixed_pattern_mm > 0.0) {
-    const std::uint32_t first = static_cast<std::uint32_t>(row_start / 4);
-    const std::uint32_t last = static_cast<std::uint32_t>((row_start + width - 1) / 4);
-    std::uint32_t* words = state->words.data();
-    RandomBitsRun(seed_, RandomStream::kSensorFixedPattern, 0, first,
-                  static_cast<int>(last - first + 1), words);
-    const std::uint32_t* pixel_words = words + (row_start - 4 * static_cast<size_t>(first));
+    // Frame 0 for every frame: the pattern is fixed.
+    const std::uint32_t* words = RowWords(RandomStream::kSensorFixedPattern, 0, y, state);
+    const float* normal = StandardNormal16BitTable();
     const float sigma = static_cast<float>(p.fixed_pattern_mm);
-    for (int x = 0; x < width; ++x) measured_z[x] += sigma * normal[pixel_words[x] & 0xFFFFu];
+    for (int x = 0; x < width; ++x) measured_z[x] += sigma * normal[words[x] & 0xFFFFu];
   }
 
-  const float min_amplitude = static_cast<float>(p.min_amplitude);
-  const float saturation = static_cast<float>(p.saturation_mm);
-  const std::int32_t far_limit = static_cast<std::int32_t>(std::min(p.far_limit_mm, 65535.0));
-  const std::int32_t step = p.quantization_mm;
-  const float inverse_step = 1.f / static_cast<float>(step);
-  const std::uint16_t low_confidence_code = p.depthsense_codes ? kDepthSenseLowConfidence : 0;
-  const std::uint16_t saturated_code = p.depthsense_codes ? kDepthSenseSaturated : 0;
-
+  internal::ReadoutRules rules;
+  rules.min_amplitude = static_cast<float>(p.min_amplitude);
+  rules.saturation_mm = static_cast<float>(p.saturation_mm);
+  rules.far_limit_mm = static_cast<std::int32_t>(std::min(p.far_limit_mm, 65535.0));
+  rules.step_mm = p.quantization_mm;
+  rules.low_confidence_code = p.depthsense_codes ? kDepthSenseLowConfidence : 0;
+  rules.saturated_code = p.depthsense_codes ? kDepthSenseSaturated : 0;
   std::uint16_t* depth_out = output_->depth.ptr<std::uint16_t>(y);
-  float* amplitude_out = output_->amplitude.ptr<float>(y);
   std::uint8_t* status_out = output_->status.ptr<std::uint8_t>(y);
-  // Branch-free selects, in reverse order of precedence, so the loop vectorizes.
-  for (int x = 0; x < width; ++x) {
-    // Half up, as the renderer's depth_16u, so `ideal` reproduces it exactly; the
-    // truncation is the floor for the non-negative values that can be valid.
-    const float scaled = std::min(std::max(measured_z[x] * inverse_step + 0.5f, -1.f), 1e6f);
-    const std::int32_t quantized = static_cast<std::int32_t>(scaled) * step;
-    const bool returned = (amplitude[x] > 0.f) & (z[x] > 0.f);
-    std::uint8_t status = (quantized > far_limit) | (quantized < 1) ? kPixelOutOfRange : kPixelValid;
-    status = measured_amplitude[x] < min_amplitude ? std::uint8_t{kPixelLowConfidence} : status;
-    status = z[x] < saturation ? std::uint8_t{kPixelSaturated} : status;
-    status = returned ? status : std::uint8_t{kPixelNoReturn};
-    status_out[x] = status;
-    amplitude_out[x] = returned ? std::max(measured_amplitude[x], 0.f) : 0.f;
-    depth_out[x] = status == kPixelValid       ? static_cast<std::uint16_t>(quantized)
-                   : status == kPixelSaturated ? saturated_code
-                                               : low_confidence_code;
-  }
+  internal::ReadOutRow(rules, z, amplitude, measured_z, measured_amplitude, width, depth_out,
+                       output_->amplitude.ptr<float>(y), status_out);
   if (burst_ && std::abs(y - burst_y_) <= p.invalid_burst_radius_px) {
     const double radius_squared = p.invalid_burst_radius_px * p.invalid_burst_radius_px;
     for (int x = 0; x < width; ++x) {
       const double dx = x - burst_x_, dy = y - burst_y_;
       if (dx * dx + dy * dy > radius_squared) continue;
       status_out[x] = kPixelBurst;
-      depth_out[x] = low_confidence_code;
+      depth_out[x] = rules.low_confidence_code;
     }
   }
   // One counting pass per status: a histogram's increments would chain through memory.

@@ -4,7 +4,7 @@
 name: senz3d
 description: Creative Senz3D / SoftKinetic DS325 time-of-flight camera at close range
 parameters:
-  supersample: 3              # 9 sub-rays per edge pixel
+  supersample: 2              # 4 sub-rays per edge pixel
   footprint_px: 1.0           # footprint = the pixel's own square
   edge_depth_step_mm: 10      # neighbours 10 mm apart may mix
   modulation_mhz: 50          # assumed; 3 m unambiguous range
