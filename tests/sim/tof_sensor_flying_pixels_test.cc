@@ -9,6 +9,7 @@
 #include <cmath>
 #include <complex>
 #include <iostream>
+#include <vector>
 
 #include "sim/tof_sensor.h"
 #include "tests/sim/sensor_test_scenes.h"
@@ -107,7 +108,43 @@ double CoverageOfDepth(const SensorParameters& parameters, const CameraIntrinsic
   return 0.5 * (low + high);
 }
 
+// The chance that pixel (x, y) comes out flying: with one uniformly placed sub-ray
+// per cell, cell c sees the box with probability a_c (its area inside), so the
+// number of sub-rays on the box is Poisson-binomial and sets the mixed depth.
+double FlyingProbability(const SensorParameters& parameters, const CameraIntrinsics& intrinsics,
+                         const FrontFace& face, int x, int y) {
+  const int n = parameters.supersample;
+  const double cell = parameters.footprint_px / n;
+  std::vector<double> count_probability = {1.0};  // P(k sub-rays on the box)
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      int inside = 0;
+      for (int b = 0; b < 16; ++b) {
+        for (int a = 0; a < 16; ++a) {
+          inside += face.Inside(x - 0.5 * parameters.footprint_px + (i + (a + 0.5) / 16) * cell,
+                                y - 0.5 * parameters.footprint_px + (j + (b + 0.5) / 16) * cell);
+        }
+      }
+      const double area = inside / 256.0;
+      std::vector<double> next(count_probability.size() + 1, 0.0);
+      for (size_t k = 0; k < count_probability.size(); ++k) {
+        next[k] += count_probability[k] * (1.0 - area);
+        next[k + 1] += count_probability[k] * area;
+      }
+      count_probability = next;
+    }
+  }
+  double flying = 0.0;
+  for (size_t k = 0; k < count_probability.size(); ++k) {
+    const double g = static_cast<double>(k) / (n * n);
+    flying += count_probability[k] * Flying(MixedDepth(parameters, intrinsics, x, y, g));
+  }
+  return flying;
+}
+
 struct EdgeCount {
+  double expected = 0.0;  // expected flying count and its variance, from the model
+  double variance = 0.0;
   int straddling = 0;               // pixels whose footprint crosses one edge of the face
   double sum_coverage_error = 0.0;  // sampled minus true coverage, summed
   int measured = 0;                 // straddling pixels with a valid depth
@@ -157,6 +194,9 @@ EdgeCount CountFlyingPixels(const SensorParameters& parameters) {
       }
       count.surely += all;
       count.possibly += any;
+      const double p = FlyingProbability(parameters, intrinsics, face, x, y);
+      count.expected += p;
+      count.variance += p * (1.0 - p);
     }
   }
   return count;
@@ -170,13 +210,16 @@ SensorParameters NoiseFree(const std::string& profile) {
 }
 
 TEST(FlyingPixelsTest, AppearAtTheEdgeBetweenTheSurfacesInTheExpectedShare) {
-  for (const int n : {3, 8}) {
+  for (const int n : {2, 3, 8}) {  // 2: the senz3d default
     SensorParameters parameters = NoiseFree("senz3d");
     parameters.supersample = n;
     const EdgeCount count = CountFlyingPixels(parameters);
     ASSERT_GT(count.straddling, 150) << n;
     EXPECT_GE(count.flying, count.surely) << n;
     EXPECT_LE(count.flying, count.possibly) << n;
+    // The expected band: the model's expected count within 5 standard deviations, plus
+    // 2 pixels for rounding at the 1 mm flying threshold.
+    EXPECT_NEAR(count.flying, count.expected, 5.0 * std::sqrt(count.variance) + 2.0) << n;
     EXPECT_GT(count.flying, count.straddling / 4) << n;
     // Stratified sampling is unbiased: the mean coverage error is 0 within k standard
     // errors; a cell's indicator has variance <= 1/4 and a line cuts <= 2n - 1 cells.
@@ -188,7 +231,8 @@ TEST(FlyingPixelsTest, AppearAtTheEdgeBetweenTheSurfacesInTheExpectedShare) {
       EXPECT_GT(count.surely, count.straddling / 4) << "the n = 8 band is informative";
     }
     std::cout << "n = " << n << ": " << count.flying << " flying of " << count.straddling
-              << " straddling pixels, band [" << count.surely << ", " << count.possibly << "]\n";
+              << " straddling pixels, worst-case band [" << count.surely << ", " << count.possibly
+              << "], expected " << count.expected << " +- " << std::sqrt(count.variance) << "\n";
   }
 }
 

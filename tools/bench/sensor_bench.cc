@@ -9,6 +9,7 @@
 //   .../render_only       the render the sensor needs (depth, object ids, cosines)
 //   .../no_supersampling  + the sensor with supersample 1 (amplitude, noise, ranges)
 //   .../no_noise          + supersampling, without noise (flying pixels)
+//   .../supersample3      the full model with 3 x 3 instead of 2 x 2 sub-rays
 #include <benchmark/benchmark.h>
 
 #include <string>
@@ -20,12 +21,13 @@
 namespace handloop::sim {
 namespace {
 
-enum class Variant { kFull, kRenderOnly, kNoSupersampling, kNoNoise };
+enum class Variant { kFull, kRenderOnly, kNoSupersampling, kNoNoise, kSupersample3 };
 
 void RenderSenz3D(benchmark::State& state, int width, int height, int threads, Variant variant) {
   const CameraIntrinsics intrinsics = ScaledIntrinsics(width, height);
   SensorProfile profile = LoadSensorProfile("senz3d");
   if (variant == Variant::kNoSupersampling) SetSensorKey("supersample", "1", &profile);
+  if (variant == Variant::kSupersample3) SetSensorKey("supersample", "3", &profile);
   if (variant == Variant::kNoNoise) {
     SetSensorKey("depth_noise_mm_at_300mm", "0", &profile);
     SetSensorKey("amplitude_noise", "0", &profile);
@@ -69,7 +71,8 @@ const bool kRegistered = [] {
       {"", Variant::kFull},
       {"/render_only", Variant::kRenderOnly},
       {"/no_supersampling", Variant::kNoSupersampling},
-      {"/no_noise", Variant::kNoNoise}};
+      {"/no_noise", Variant::kNoNoise},
+      {"/supersample3", Variant::kSupersample3}};
   for (const auto& [suffix, variant] : variants) {
     benchmark::RegisterBenchmark((base + suffix).c_str(), RenderSenz3D, 320, 240, 1, variant)
         ->Unit(benchmark::kMicrosecond)
