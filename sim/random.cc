@@ -24,8 +24,8 @@ void RandomBitsRun(std::uint64_t seed, RandomStream stream, std::uint32_t frame,
       {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)}};
   const r123::Philox4x32 philox;
   for (int i = 0; i < count; ++i) {
-    const r123::Philox4x32::ctr_type counter = {{first_index + static_cast<std::uint32_t>(i),
-                                                 frame, static_cast<std::uint32_t>(stream), 0}};
+    const r123::Philox4x32::ctr_type counter = {{first_index + static_cast<std::uint32_t>(i), frame,
+                                                 static_cast<std::uint32_t>(stream), 0}};
     const r123::Philox4x32::ctr_type bits = philox(counter, key);
     for (int k = 0; k < 4; ++k) words[4 * i + k] = bits[k];
   }

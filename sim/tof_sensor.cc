@@ -301,7 +301,7 @@ void TimeOfFlightSensor::Impl::MixEdgeRow(int y, WorkerState* state) {
 }
 
 const std::uint32_t* TimeOfFlightSensor::Impl::RowWords(RandomStream stream, std::uint32_t frame,
-                                                       int y, WorkerState* state) const {
+                                                        int y, WorkerState* state) const {
   const size_t row_start = static_cast<size_t>(y) * intrinsics_.width;
   const std::uint32_t first = static_cast<std::uint32_t>(row_start / 4);
   const std::uint32_t last = static_cast<std::uint32_t>((row_start + intrinsics_.width - 1) / 4);

@@ -22,12 +22,12 @@ void ReadOutRowScalar(const ReadoutRules& rules, const float* z, const float* am
                       std::uint16_t* depth, float* amplitude_out, std::uint8_t* status) {
   const float inverse_step = 1.f / static_cast<float>(rules.step_mm);
   for (int x = 0; x < width; ++x) {
-    const float scaled = std::min(
-        std::max(measured_z[x] * inverse_step + 0.5f, kLowestScaled), kHighestScaled);
+    const float scaled =
+        std::min(std::max(measured_z[x] * inverse_step + 0.5f, kLowestScaled), kHighestScaled);
     const std::int32_t quantized = static_cast<std::int32_t>(scaled) * rules.step_mm;
     const bool returned = amplitude[x] > 0.f && z[x] > 0.f;
-    std::uint8_t s = quantized > rules.far_limit_mm || quantized < 1 ? kPixelOutOfRange
-                                                                     : kPixelValid;
+    std::uint8_t s =
+        quantized > rules.far_limit_mm || quantized < 1 ? kPixelOutOfRange : kPixelValid;
     if (measured_amplitude[x] < rules.min_amplitude) s = kPixelLowConfidence;
     if (z[x] < rules.saturation_mm) s = kPixelSaturated;
     if (!returned) s = kPixelNoReturn;
@@ -83,8 +83,8 @@ void ReadOutRow(const ReadoutRules& rules, const float* z, const float* amplitud
     s = select(_mm_castps_si128(returned), s, status_no_return);
     const __m128i valid = _mm_cmpeq_epi32(s, _mm_setzero_si128());
     const __m128i is_saturated = _mm_cmpeq_epi32(s, status_saturated);
-    const __m128i value = select(valid, _mm_cvttps_epi32(quantized),
-                                 select(is_saturated, saturated_code, low_code));
+    const __m128i value =
+        select(valid, _mm_cvttps_epi32(quantized), select(is_saturated, saturated_code, low_code));
     // Unsigned 16-bit through the signed pack: shift into range, pack, shift back.
     const __m128i packed =
         _mm_xor_si128(_mm_packs_epi32(_mm_sub_epi32(value, bias), _mm_setzero_si128()),

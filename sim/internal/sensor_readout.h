@@ -9,10 +9,10 @@
 namespace handloop::sim::internal {
 
 struct ReadoutRules {
-  float min_amplitude = 0.f;    // below: low confidence
-  float saturation_mm = 0.f;    // nearer (noise-free z): saturated
-  std::int32_t far_limit_mm = 65535;  // farther (quantized): out of range
-  std::int32_t step_mm = 1;     // quantization step
+  float min_amplitude = 0.f;              // below: low confidence
+  float saturation_mm = 0.f;              // nearer (noise-free z): saturated
+  std::int32_t far_limit_mm = 65535;      // farther (quantized): out of range
+  std::int32_t step_mm = 1;               // quantization step
   std::uint16_t low_confidence_code = 0;  // depth of no return, low confidence, out of range
   std::uint16_t saturated_code = 0;
 };

@@ -119,7 +119,8 @@ int MarkEdgePixels(const cv::Mat& depth_mm, const cv::Mat& object_ids, int y, fl
   MarkDifferences(rows[1], rows[1], 1, width, threshold, edge_row);
   for (int k : {0, 2}) {
     if (rows[k] == nullptr) continue;
-    for (int dx = -1; dx <= 1; ++dx) MarkDifferences(rows[1], rows[k], dx, width, threshold, edge_row);
+    for (int dx = -1; dx <= 1; ++dx)
+      MarkDifferences(rows[1], rows[k], dx, width, threshold, edge_row);
   }
   int marked = 0;
   for (int x = 0; x < width; ++x) marked += edge_row[x];

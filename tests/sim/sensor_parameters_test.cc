@@ -16,9 +16,9 @@ using ::testing::HasSubstr;
 
 std::string WriteFile(const std::string& name, const std::string& text) {
   // One directory per test: ctest runs tests in parallel.
-  static const std::string dir = testing::FreshTempDir(
-      std::string("sensor_parameters_") +
-      ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  static const std::string dir =
+      testing::FreshTempDir(std::string("sensor_parameters_") +
+                            ::testing::UnitTest::GetInstance()->current_test_info()->name());
   const std::string path = dir + "/" + name;
   std::ofstream(path) << text;
   return path;

@@ -121,8 +121,8 @@ cv::Mat SensorSheet(const RenderJob& job) {
     cv::Mat status = sim::MakeStatusImage(captured.sensor);
     cv::putText(depth, name + ": depth 300-750 mm", cv::Point(6, 16), cv::FONT_HERSHEY_SIMPLEX,
                 0.45, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
-    cv::putText(status, name + ": dropped pixels", cv::Point(6, 16), cv::FONT_HERSHEY_SIMPLEX,
-                0.45, cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    cv::putText(status, name + ": dropped pixels", cv::Point(6, 16), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
     cv::Mat column;
     cv::vconcat(depth, status, column);
     columns.push_back(column);

@@ -29,7 +29,8 @@ TEST(SensorReadoutTest, VectorAndScalarReadOutsAgreeBitwise) {
         z[x] = bits[0] % 8 == 0 ? 0.f : static_cast<float>(UniformFromBits(bits[0]) * 1300.0);
         amplitude[x] = bits[1] % 10 == 0 ? 0.f : static_cast<float>(UniformFromBits(bits[1]) * 0.3);
         measured_z[x] = z[x] + static_cast<float>(StandardNormalFromBits(bits[2]) * 20.0);
-        measured_amplitude[x] = amplitude[x] + static_cast<float>(StandardNormalFromBits(bits[3]) * 0.05);
+        measured_amplitude[x] =
+            amplitude[x] + static_cast<float>(StandardNormalFromBits(bits[3]) * 0.05);
       }
       std::vector<std::uint16_t> depth(width), depth_scalar(width);
       std::vector<float> out(width), out_scalar(width);
@@ -72,9 +73,9 @@ TEST(SensorReadoutTest, AppliesTheRulesInOrder) {
   ReadOutRow(rules, z.data(), amplitude.data(), measured_z.data(), measured_amplitude.data(), 6,
              depth.data(), out.data(), status.data());
   EXPECT_EQ(depth, (std::vector<std::uint16_t>{400, 401, 32002, 32001, 32001, 32001}));
-  EXPECT_EQ(status, (std::vector<std::uint8_t>{kPixelValid, kPixelValid, kPixelSaturated,
-                                               kPixelLowConfidence, kPixelOutOfRange,
-                                               kPixelNoReturn}));
+  EXPECT_EQ(status,
+            (std::vector<std::uint8_t>{kPixelValid, kPixelValid, kPixelSaturated,
+                                       kPixelLowConfidence, kPixelOutOfRange, kPixelNoReturn}));
   EXPECT_EQ(out[5], 0.f);  // no return, no amplitude
 }
 
