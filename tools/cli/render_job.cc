@@ -235,7 +235,8 @@ void AddSensorOptions(CLI::App* app, SensorOptions* options) {
                   "Sensor profile: " + profiles + ", or a profile YAML file")
       ->capture_default_str();
   app->add_option("--sensor-set", options->settings,
-                  "Override one sensor key, KEY=VALUE (repeatable; keys in sim/README.md)");
+                  "Override one sensor key, KEY=VALUE (repeatable; sim/README.md explains "
+                  "each):\n" + sim::SensorKeysHelp());
   app->add_option("--seed", options->seed, "Seed of the sensor's noise")->capture_default_str();
   app->add_option("--fps", options->fps, "Frame rate: frame i is taken at i / fps seconds")
       ->capture_default_str()
