@@ -35,6 +35,7 @@ find_package(Threads REQUIRED)
 include(GNUInstallDirs)
 
 add_subdirectory(sim)
+add_subdirectory(tracker)
 add_subdirectory(tools)
 
 if(HANDLOOP_BUILD_TESTS)

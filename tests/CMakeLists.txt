@@ -13,6 +13,17 @@ target_compile_definitions(sim_test PRIVATE
   HANDLOOP_CLI="$<TARGET_FILE:handloop>")
 gtest_discover_tests(sim_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
+# The tracker's tests may link sim/ to render test frames; the tracker itself may not.
+file(GLOB tracker_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tracker/*_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/tracker/internal/*_test.cc)
+if(tracker_test_sources)
+  add_executable(tracker_test ${tracker_test_sources})
+  target_include_directories(tracker_test PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(tracker_test PRIVATE handloop_tracker handloop_sim GTest::gtest_main
+    GTest::gmock opencv_imgproc)
+  gtest_discover_tests(tracker_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endif()
+
 # Tests that run the handloop program itself.
 add_executable(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/staged_directory_test.cc
