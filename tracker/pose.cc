@@ -16,38 +16,26 @@ constexpr DofInfo Angle(std::string_view name, double lower_deg, double upper_de
 }
 
 constexpr std::array<DofInfo, kNumDofs> kDofs = {{
-    {"global_tx", -kInf, kInf},
-    {"global_ty", -kInf, kInf},
-    {"global_tz", -kInf, kInf},
-    {"global_rx", -kInf, kInf},
-    {"global_ry", -kInf, kInf},
-    {"global_rz", -kInf, kInf},
-    Angle("thumb_cmc_flex", -25, 55),
-    Angle("thumb_cmc_abd", -20, 70),
-    Angle("thumb_mcp_flex", -15, 70),
-    Angle("thumb_ip_flex", -20, 90),
-    Angle("index_mcp_flex", -30, 95),
-    Angle("index_mcp_abd", -30, 30),
-    Angle("index_pip_flex", -5, 115),
-    Angle("index_dip_flex", -15, 95),
-    Angle("middle_mcp_flex", -30, 95),
-    Angle("middle_mcp_abd", -30, 30),
-    Angle("middle_pip_flex", -5, 115),
-    Angle("middle_dip_flex", -15, 95),
-    Angle("ring_mcp_flex", -30, 95),
-    Angle("ring_mcp_abd", -30, 30),
-    Angle("ring_pip_flex", -5, 115),
-    Angle("ring_dip_flex", -15, 95),
-    Angle("pinky_mcp_flex", -30, 95),
-    Angle("pinky_mcp_abd", -30, 30),
-    Angle("pinky_pip_flex", -5, 115),
-    Angle("pinky_dip_flex", -15, 95),
+    {"global_tx", -kInf, kInf},        {"global_ty", -kInf, kInf},
+    {"global_tz", -kInf, kInf},        {"global_rx", -kInf, kInf},
+    {"global_ry", -kInf, kInf},        {"global_rz", -kInf, kInf},
+    Angle("thumb_cmc_flex", -25, 55),  Angle("thumb_cmc_abd", -20, 70),
+    Angle("thumb_mcp_flex", -15, 70),  Angle("thumb_ip_flex", -20, 90),
+    Angle("index_mcp_flex", -30, 95),  Angle("index_mcp_abd", -30, 30),
+    Angle("index_pip_flex", -5, 115),  Angle("index_dip_flex", -15, 95),
+    Angle("middle_mcp_flex", -30, 95), Angle("middle_mcp_abd", -30, 30),
+    Angle("middle_pip_flex", -5, 115), Angle("middle_dip_flex", -15, 95),
+    Angle("ring_mcp_flex", -30, 95),   Angle("ring_mcp_abd", -30, 30),
+    Angle("ring_pip_flex", -5, 115),   Angle("ring_dip_flex", -15, 95),
+    Angle("pinky_mcp_flex", -30, 95),  Angle("pinky_mcp_abd", -30, 30),
+    Angle("pinky_pip_flex", -5, 115),  Angle("pinky_dip_flex", -15, 95),
 }};
 
 }  // namespace
 
 const DofInfo& GetDofInfo(int dof) {
-  if (dof < 0 || dof >= kNumDofs) throw std::out_of_range("GetDofInfo: no DOF " + std::to_string(dof));
+  if (dof < 0 || dof >= kNumDofs)
+    throw std::out_of_range("GetDofInfo: no DOF " + std::to_string(dof));
   return kDofs[dof];
 }
 

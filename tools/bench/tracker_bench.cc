@@ -1,0 +1,73 @@
+// The tracker's per-frame stages on a fixed simulated frame.
+//
+// Stable names:
+//   BM_Quadtree: the depth as Gaussians (DepthGaussiansBuilder, as the tracker runs it
+//     per frame) with the default config (volume 150-600 mm, 3 x 3 median, quads 16
+//     down to 1) on one frame of the default hand, open, at 400 mm in front of a wall
+//     at 700 mm (outside the volume), measured with the `senz3d` profile; counters
+//     `leaves` and `pixels` (valid pixels after the filter, all inside leaves).
+//   BM_Quadtree/no_median: the same without the median filter (median_kernel 1).
+//   BM_Quadtree/min2: the same with min_quad_size 2.
+//   BM_Quadtree/free_function: ComputeDepthGaussians, which allocates its images per
+//     call; what that costs depends on the allocator's state (fresh pages are slow).
+#include <benchmark/benchmark.h>
+
+#include "sim/simulated_camera.h"
+#include "tools/bench/bench_scenes.h"
+#include "tracker/depth_gaussians.h"
+
+namespace handloop::sim {
+namespace {
+
+const cv::Mat& HandBeforeWallFrame() {
+  static const cv::Mat depth = [] {
+    SimulatedCamera camera(DefaultRig(), CameraIntrinsics(), LoadSensorProfile("senz3d").parameters,
+                           /*seed=*/1);
+    SceneState scene = PoseCycle().front();  // open, 400 mm
+    Primitive wall;
+    wall.type = Primitive::Type::kPlane;
+    wall.center = Eigen::Vector3d(0, 0, 700);
+    wall.normal = -Eigen::Vector3d::UnitZ();
+    wall.object_id = kObjectBackground;
+    scene.primitives = {wall};
+    CapturedFrame frame;
+    camera.Capture(scene, 0, 0.0, &frame);
+    return frame.sensor.depth;
+  }();
+  return depth;
+}
+
+void Quadtree(benchmark::State& state, tracker::DepthGaussiansConfig config, bool reuse) {
+  const cv::Mat& depth = HandBeforeWallFrame();
+  tracker::DepthGaussiansBuilder builder(config);
+  tracker::DepthGaussians result;
+  for (auto _ : state) {
+    if (reuse) {
+      builder.Compute(depth, &result);
+    } else {
+      result = tracker::ComputeDepthGaussians(depth, config);
+    }
+    benchmark::DoNotOptimize(result.gaussians.data());
+  }
+  state.counters["leaves"] = static_cast<double>(result.stats.leaves);
+  state.counters["pixels"] = static_cast<double>(result.stats.pixels_used);
+}
+
+const bool kRegistered = [] {
+  tracker::DepthGaussiansConfig no_median, min2;
+  no_median.median_kernel = 1;
+  min2.min_quad_size = 2;
+  const tracker::DepthGaussiansConfig defaults;
+  benchmark::RegisterBenchmark("BM_Quadtree", Quadtree, defaults, true)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_Quadtree/no_median", Quadtree, no_median, true)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_Quadtree/min2", Quadtree, min2, true)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_Quadtree/free_function", Quadtree, defaults, false)
+      ->Unit(benchmark::kMicrosecond);
+  return true;
+}();
+
+}  // namespace
+}  // namespace handloop::sim

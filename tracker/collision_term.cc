@@ -1,0 +1,61 @@
+#include "tracker/collision_term.h"
+
+#include "tracker/gaussian_overlap.h"
+
+namespace handloop::tracker {
+namespace {
+
+bool Adjacent(int a, int b) { return a == b || JointParent(a) == b || JointParent(b) == a; }
+
+}  // namespace
+
+CollisionTerm::CollisionTerm(const HandModel& model) {
+  const std::vector<ModelGaussian>& gaussians = model.gaussians;
+  for (size_t p = 0; p < gaussians.size(); ++p) {
+    for (size_t q = p + 1; q < gaussians.size(); ++q) {
+      if (!Adjacent(gaussians[p].joint, gaussians[q].joint)) {
+        pairs_.emplace_back(static_cast<int>(p), static_cast<int>(q));
+      }
+    }
+  }
+  // E(C_h, C_h) at rest: every ordered pair, each Gaussian with itself included.
+  const std::vector<PosedGaussian> rest =
+      PoseGaussians(model, ForwardKinematics(model.skeleton, Pose::Zero()));
+  double sum = 0.0;
+  for (size_t p = 0; p < rest.size(); ++p) {
+    for (size_t q = 0; q < rest.size(); ++q) {
+      sum += Overlap3d(rest[p].sigma * rest[p].sigma, rest[q].sigma * rest[q].sigma,
+                       (rest[p].center - rest[q].center).squaredNorm());
+    }
+  }
+  if (sum > 0.0) normalization_ = sum;
+}
+
+double CollisionTerm::Evaluate(const EnergyState& state, PoseGradient* gradient,
+                               EnergyCounters* counters) const {
+  const std::vector<PosedGaussian>& gaussians = *state.gaussians;
+  std::vector<Eigen::Vector3d> d_centres;
+  if (gradient) d_centres.assign(gaussians.size(), Eigen::Vector3d::Zero());
+  double sum = 0.0;
+  for (const auto& [p, q] : pairs_) {
+    const PosedGaussian& a = gaussians[p];
+    const PosedGaussian& b = gaussians[q];
+    const double sa = a.sigma * a.sigma, sb = b.sigma * b.sigma;
+    const Eigen::Vector3d difference = a.center - b.center;
+    const double overlap = Overlap3d(sa, sb, difference.squaredNorm());
+    sum += overlap;
+    if (gradient) {
+      const Eigen::Vector3d d_a = -overlap / (sa + sb) * difference;
+      d_centres[p] += d_a;
+      d_centres[q] -= d_a;
+    }
+  }
+  if (counters) counters->gaussian_pairs += static_cast<std::int64_t>(pairs_.size());
+  if (gradient) {
+    for (Eigen::Vector3d& d : d_centres) d /= normalization_;
+    AddCentreGradients(state, d_centres, gradient);
+  }
+  return sum / normalization_;
+}
+
+}  // namespace handloop::tracker

@@ -1,0 +1,72 @@
+// E_sim, the 2.5D similarity of the projected model and the depth's Gaussians (paper
+// equations 3-6):
+//   E_sim = 1 / E(C_I, C_I) * sum_p sum_q factor(p, q) D_pq,
+// D_pq the 2D overlap of projected model Gaussian p and image Gaussian q. Model
+// Gaussians project scaled-orthographically: mu_p = K mu_h, sigma_p = sigma_h f / z with
+// f = sqrt(fx fy) (the paper's single focal length), surface depth d_p = z - sigma_h.
+// The factor is pluggable: the depth factor of equation 6 here, the label factor of
+// section 4.3 with the forest (issue 6).
+#ifndef HANDLOOP_TRACKER_SIMILARITY_TERM_H_
+#define HANDLOOP_TRACKER_SIMILARITY_TERM_H_
+
+#include <memory>
+#include <vector>
+
+#include "tracker/camera.h"
+#include "tracker/depth_gaussians.h"
+#include "tracker/energy_term.h"
+
+namespace handloop::tracker {
+
+// How much a model/image Gaussian pair counts, from their depths (and labels).
+class SimilarityFactor {
+ public:
+  virtual ~SimilarityFactor() = default;
+  // The factor in [0, 1] of model Gaussian `model` at surface depth model_depth and
+  // image Gaussian `image`; *d_factor_d_depth gets its derivative in model_depth
+  // (0 where it is flat or zero).
+  virtual double Factor(const PosedGaussian& model, double model_depth, const ImageGaussian& image,
+                        double* d_factor_d_depth) const = 0;
+  // The factor is zero when |model_depth - image.depth| >= this (for culling).
+  virtual double DepthSupport(const PosedGaussian& model) const = 0;
+};
+
+// Equation 6: 1 - |d_p - d_q| / (2 sigma_h), zero beyond 2 sigma_h.
+class DepthSimilarityFactor : public SimilarityFactor {
+ public:
+  double Factor(const PosedGaussian& model, double model_depth, const ImageGaussian& image,
+                double* d_factor_d_depth) const override;
+  double DepthSupport(const PosedGaussian& model) const override { return 2.0 * model.sigma; }
+};
+
+class SimilarityTerm : public EnergyTerm {
+ public:
+  // Pairs whose overlap exponent d^2 / (2 (s_p^2 + s_q^2)) exceeds exponent_cutoff are
+  // skipped (they add less than exp(-cutoff) of a full overlap each); infinity keeps
+  // every pair.
+  SimilarityTerm(const CameraIntrinsics& intrinsics, std::shared_ptr<const SimilarityFactor> factor,
+                 double exponent_cutoff = 12.0);
+
+  // The frame's Gaussians; computes the normalization E(C_I, C_I) (all pairs,
+  // including each Gaussian with itself, under the same cutoff).
+  void SetImage(std::vector<ImageGaussian> image);
+  const std::vector<ImageGaussian>& image() const { return image_; }
+  double normalization() const { return normalization_; }
+
+  // 0 for an empty image.
+  double Evaluate(const EnergyState& state, PoseGradient* gradient,
+                  EnergyCounters* counters) const override;
+
+ private:
+  CameraIntrinsics intrinsics_;
+  double focal_;
+  std::shared_ptr<const SimilarityFactor> factor_;
+  double exponent_cutoff_;
+  std::vector<ImageGaussian> image_;  // sorted by centre x, for culling
+  double max_image_sigma_squared_ = 0.0;
+  double normalization_ = 0.0;
+};
+
+}  // namespace handloop::tracker
+
+#endif  // HANDLOOP_TRACKER_SIMILARITY_TERM_H_
