@@ -10,11 +10,16 @@
 //   BM_Quadtree/min2: the same with min_quad_size 2.
 //   BM_Quadtree/free_function: ComputeDepthGaussians, which allocates its images per
 //     call; what that costs depends on the allocator's state (fresh pages are slow).
+//   BM_EnergyGradient: one evaluation of the full energy (equation 2) and its analytic
+//     gradient on that frame's Gaussians, at the true pose; counter `pairs` (model /
+//     image Gaussian pairs evaluated, including the collision pairs).
+//   BM_EnergyValue: the same without the gradient.
 #include <benchmark/benchmark.h>
 
 #include "sim/simulated_camera.h"
 #include "tools/bench/bench_scenes.h"
 #include "tracker/depth_gaussians.h"
+#include "tracker/energy.h"
 
 namespace handloop::sim {
 namespace {
@@ -53,7 +58,29 @@ void Quadtree(benchmark::State& state, tracker::DepthGaussiansConfig config, boo
   state.counters["pixels"] = static_cast<double>(result.stats.pixels_used);
 }
 
+void EnergyEvaluation(benchmark::State& state, bool with_gradient) {
+  const tracker::HandModel model = tracker::DefaultHandModel();
+  tracker::Energy energy(model, tracker::CameraIntrinsics(),
+                         std::make_shared<tracker::DepthSimilarityFactor>());
+  energy.SetImage(
+      tracker::ComputeDepthGaussians(HandBeforeWallFrame(), tracker::DepthGaussiansConfig())
+          .gaussians);
+  tracker::Pose pose;
+  const SceneState scene = PoseCycle().front();
+  for (int dof = 0; dof < tracker::kNumDofs; ++dof) pose[dof] = scene.hand_pose.dofs[dof];
+  tracker::PoseGradient gradient;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(energy.Evaluate(pose, with_gradient ? &gradient : nullptr));
+  }
+  state.counters["pairs"] = static_cast<double>(energy.counters().gaussian_pairs) /
+                            static_cast<double>(energy.counters().evaluations);
+}
+
 const bool kRegistered = [] {
+  benchmark::RegisterBenchmark("BM_EnergyGradient", EnergyEvaluation, true)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_EnergyValue", EnergyEvaluation, false)
+      ->Unit(benchmark::kMicrosecond);
   tracker::DepthGaussiansConfig no_median, min2;
   no_median.median_kernel = 1;
   min2.min_quad_size = 2;
