@@ -1,7 +1,5 @@
 #include "sim/render.h"
 
-#include <emmintrin.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -10,16 +8,11 @@
 #include <string>
 #include <utility>
 
-#include "sim/internal/analytic_primitives.h"
-#include "sim/internal/embree_scene.h"
-#include "sim/internal/render_spans.h"
-#include "sim/internal/render_threads.h"
-#include "sim/internal/tile_coverage.h"
+#include "sim/internal/depth_renderer_impl.h"
 
 namespace handloop::sim {
 namespace {
 
-using internal::Depth16;
 using internal::EmbreeScene;
 using internal::InverseRayNorms;
 using internal::kHitMesh;
@@ -27,25 +20,15 @@ using internal::kHitNothing;
 using internal::kTileHeight;
 using internal::kTileWidth;
 using internal::MeshHit;
+using internal::MeshWins;
 using internal::PixelRect;
 using internal::PlanesSpan;
 using internal::PointRect;
-using internal::PreparedPrimitive;
 using internal::PrimitiveCosIncidence;
 using internal::RenderThreadPool;
+using internal::RowTargets;
 using internal::ScopedFlushDenormals;
 using internal::WriteDepths;
-
-// Row pointers of the requested images; null when not requested.
-struct RowTargets {
-  float* depth_mm = nullptr;
-  std::uint16_t* depth_16u = nullptr;
-  std::uint8_t* labels = nullptr;
-  std::uint8_t* object_ids = nullptr;
-  float* normals = nullptr;  // x y z per pixel
-  float* incidence = nullptr;
-  float* cos_incidence = nullptr;
-};
 
 template <typename T>
 void ClearSpan(T* row, int x0, int x1) {
@@ -73,91 +56,7 @@ cv::Mat* Target(bool wanted, int rows, int cols, int type, cv::Mat* image) {
   return image;
 }
 
-// The mesh's hit replaces the nearest so far when it is as near or nearer (the
-// mesh wins ties); a miss (t = +inf) never does.
-inline bool MeshWins(const MeshHit& hit, float depth) {
-  return hit.t < internal::kNoMeshHit && hit.t <= depth;
-}
-
 }  // namespace
-
-class DepthRenderer::Impl {
- public:
-  Impl(const CameraIntrinsics& intrinsics, const std::vector<Eigen::Vector3i>& triangles,
-       int num_vertices, const std::vector<std::uint8_t>& vertex_labels, int threads);
-
-  float* MutableVertices() {
-    vertices_written_ = true;
-    return scene_->vertices();
-  }
-  void CommitVertices();
-  void SetPrimitives(std::vector<Primitive> primitives);
-  void Render(const RenderOutputs& outputs, RenderedFrame* frame);
-  void TraceRays(const float* points_xy, int count, RayHit* hits) const;
-
-  const RenderStats& stats() const { return stats_; }
-  const CameraIntrinsics& intrinsics() const { return intrinsics_; }
-
- private:
-  // Scratch and counters of one render thread, reused across frames.
-  struct WorkerState {
-    std::vector<MeshHit> mesh_hits;           // kTileHeight rows of the image width
-    std::vector<int> row_planes, row_shapes;  // the row's primitives, in index order
-    // The row being resolved, per pixel: the nearest depth (+inf: nothing) and what
-    // it is (kHitMesh, kHitNothing or the primitive's index); the shapes' double
-    // depths; object ids and cosines when the frame does not want them.
-    std::vector<float> depth;
-    std::vector<int> which;
-    std::vector<double> exact;
-    std::vector<std::uint8_t> ids;
-    std::vector<float> cosines;
-    RenderStats stats;
-  };
-
-  RowTargets RowsAt(int y) const;
-  void RenderRows(int worker);
-  void ResolveRow(int y, const MeshHit* mesh_hits, WorkerState* state) const;
-  void ResolveShapes(int y, int x0, int x1, bool want_cosines, WorkerState* state,
-                     std::uint8_t* ids, float* cosines) const;
-  void WriteRow(const RowTargets& row, int y, int x0, int x1, const MeshHit* mesh_hits,
-                WorkerState* state) const;
-  void CheckCommitted(const char* caller) const;
-
-  const CameraIntrinsics intrinsics_;
-  const int num_threads_;
-  // Ray directions per column and row, as in CameraIntrinsics::RayDirection; the
-  // float copies are what Embree traces.
-  std::vector<double> ray_x_, ray_y_;
-  std::vector<float> ray_x_float_, ray_y_float_;
-  // InverseRayNorms per pixel (row-major), for plane cosines.
-  std::vector<float> inverse_ray_norms_;
-
-  std::unique_ptr<EmbreeScene> scene_;       // the mesh and its vertex buffer
-  std::vector<std::uint8_t> corner_labels_;  // 3 per triangle
-  std::vector<unsigned> indices_;            // 3 per triangle
-  bool vertices_written_ = false;
-  bool committed_ = false;
-  std::unique_ptr<internal::TileCoverage> coverage_;  // tiles traced for the mesh
-  PixelRect mesh_bounds_;                             // pixels of those tiles
-  PointRect mesh_points_;  // image points whose rays may hit the mesh, for TraceRays
-
-  std::vector<PreparedPrimitive> primitives_;
-  std::vector<PixelRect> primitive_bounds_;
-  std::vector<PointRect> primitive_points_;  // for TraceRays
-  // Indices of the planes, and of the other primitives ("shapes") that can be hit
-  // at all, in index order: planes take the float fast path.
-  std::vector<int> planes_, shapes_;
-
-  // Per frame, set before the render threads start and read-only while they run.
-  PixelRect frame_bounds_;             // union of the mesh's and the visible primitives' bounds
-  std::vector<int> frame_primitives_;  // primitives with non-empty bounds
-  // depth_mm, depth_16u, labels, object_ids, normals, incidence, cos_incidence
-  cv::Mat* targets_[7] = {};
-
-  std::vector<WorkerState> workers_;
-  RenderStats stats_;
-  std::unique_ptr<RenderThreadPool> pool_;  // only for threads > 1; stopped first
-};
 
 DepthRenderer::Impl::Impl(const CameraIntrinsics& intrinsics,
                           const std::vector<Eigen::Vector3i>& triangles, int num_vertices,
@@ -495,91 +394,6 @@ void DepthRenderer::Impl::WriteRow(const RowTargets& row, int y, int x0, int x1,
       row.incidence[x] = hit == kHitNothing ? 0.f
                                             : static_cast<float>(std::acos(std::min(
                                                   1.0, -normal.dot(direction) / direction.norm())));
-    }
-  }
-}
-
-void DepthRenderer::Impl::TraceRays(const float* points_xy, int count, RayHit* hits) const {
-  if (count < 0 || (count > 0 && (points_xy == nullptr || hits == nullptr))) {
-    throw std::invalid_argument("DepthRenderer::TraceRays: bad arguments");
-  }
-  CheckCommitted("DepthRenderer::TraceRays");
-  ScopedFlushDenormals flush_denormals;
-  // Render's steps, over chunks of rays instead of image rows; the chunks live on
-  // the stack, so concurrent calls share nothing. A chunk holds whole packets.
-  constexpr int kChunk = 128;
-  alignas(64) double ray_x[kChunk], ray_y[kChunk];
-  alignas(64) float depth[kChunk], cosines[kChunk], inverse_norms[kChunk];
-  alignas(64) float directions[2 * kChunk];
-  alignas(64) int which[kChunk], traced[kChunk];
-  alignas(64) std::uint8_t ids[kChunk];
-  MeshHit mesh_hits[kChunk];
-  const double cx = intrinsics_.cx, cy = intrinsics_.cy;
-  const double fx = intrinsics_.fx, fy = intrinsics_.fy;
-  for (int first = 0; first < count; first += kChunk) {
-    const int n = std::min(kChunk, count - first);
-    const float* points = points_xy + 2 * static_cast<size_t>(first);
-    for (int i = 0; i < n; ++i) {
-      ray_x[i] = (points[2 * i] - cx) / fx;
-      ray_y[i] = (points[2 * i + 1] - cy) / fy;
-    }
-    if (planes_.empty()) {
-      std::fill(depth, depth + n, std::numeric_limits<float>::infinity());
-      std::fill(which, which + n, kHitNothing);
-      std::fill(ids, ids + n, std::uint8_t{kObjectNone});
-      std::fill(cosines, cosines + n, 0.f);
-    } else {
-      InverseRayNorms(ray_x, ray_y, n, inverse_norms);
-      PlanesSpan<true>(primitives_, planes_, ray_x, ray_y, inverse_norms, n, depth, which, ids,
-                       cosines);
-    }
-    if (scene_->has_mesh()) {
-      int num_traced = 0;
-      for (int i = 0; i < n; ++i) {
-        if (!mesh_points_.Contains(points[2 * i], points[2 * i + 1])) continue;
-        directions[2 * num_traced] = static_cast<float>(ray_x[i]);
-        directions[2 * num_traced + 1] = static_cast<float>(ray_y[i]);
-        traced[num_traced++] = i;
-      }
-      if (num_traced > 0) {
-        scene_->TraceDirections(directions, num_traced, mesh_hits);
-        scene_->ThrowIfFailed("tracing rays");
-      }
-      for (int k = 0; k < num_traced; ++k) {
-        const int i = traced[k];
-        if (!MeshWins(mesh_hits[k], depth[i])) continue;
-        depth[i] = mesh_hits[k].t;
-        which[i] = kHitMesh;
-        ids[i] = kObjectHand;
-        cosines[i] = mesh_hits[k].cos_incidence;
-      }
-    }
-    for (int i = 0; i < n && !shapes_.empty(); ++i) {
-      const double px = points[2 * i], py = points[2 * i + 1];
-      const Eigen::Vector3d direction(ray_x[i], ray_y[i], 1.0);
-      double nearest = depth[i];
-      int nearest_which = which[i];
-      for (int index : shapes_) {
-        if (!primitive_points_[index].Contains(px, py)) continue;
-        const double t = primitives_[index].Intersect(direction);
-        if (t < nearest || (t == nearest && t < std::numeric_limits<double>::infinity() &&
-                            index < nearest_which)) {
-          nearest = t;
-          nearest_which = index;
-        }
-      }
-      if (nearest_which < 0 || primitives_[nearest_which].is_plane()) continue;
-      const PreparedPrimitive& shape = primitives_[nearest_which];
-      depth[i] = static_cast<float>(nearest);
-      which[i] = nearest_which;
-      ids[i] = shape.object_id();
-      cosines[i] = PrimitiveCosIncidence(shape, nearest, ray_x[i], ray_y[i]);
-    }
-    for (int i = 0; i < n; ++i) {
-      const bool hit = depth[i] < std::numeric_limits<float>::infinity();
-      hits[first + i].z = hit ? depth[i] : 0.f;
-      hits[first + i].cos_incidence = hit ? cosines[i] : 0.f;
-      hits[first + i].object_id = ids[i];
     }
   }
 }

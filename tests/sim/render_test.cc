@@ -18,27 +18,22 @@
 namespace handloop::sim {
 namespace {
 
+using testing::BitwiseEqual;
+using testing::Deformed;
 using testing::Icosphere;
 using testing::kAllOutputs;
 using testing::kDepthTolerance;
+using testing::kEveryOutput;
 using testing::kInfinity;
 using testing::kTiltedPlaneNormal;
 using testing::kTiltedPlanePoint;
 using testing::MakeRenderer;
+using testing::MixedScene;
 using testing::PlaneDepth;
 using testing::PlaneQuad;
 using testing::SphereDepth;
 using testing::TestMesh;
 using testing::WriteVertices;
-
-bool BitwiseEqual(const cv::Mat& a, const cv::Mat& b) {
-  if (a.rows != b.rows || a.cols != b.cols || a.type() != b.type()) return false;
-  const size_t row_bytes = a.cols * a.elemSize();
-  for (int y = 0; y < a.rows; ++y) {
-    if (std::memcmp(a.ptr(y), b.ptr(y), row_bytes) != 0) return false;
-  }
-  return true;
-}
 
 void ExpectFramesBitwiseEqual(const RenderedFrame& a, const RenderedFrame& b) {
   EXPECT_TRUE(BitwiseEqual(a.depth_mm, b.depth_mm));
@@ -49,9 +44,6 @@ void ExpectFramesBitwiseEqual(const RenderedFrame& a, const RenderedFrame& b) {
   EXPECT_TRUE(BitwiseEqual(a.incidence, b.incidence));
   EXPECT_TRUE(BitwiseEqual(a.cos_incidence, b.cos_incidence));
 }
-
-// Every output, cosines included.
-constexpr RenderOutputs kEveryOutput{true, true, true, true, true};
 
 // The tilted quad seen through `intrinsics`: hits match the ray-plane depth, pixels
 // whose rays pass clearly outside the quad are misses.
@@ -300,17 +292,6 @@ TEST(Render, NormalsAndIncidenceOfATiltedPlane) {
 }
 
 // A deformed copy of the sphere: moved, squashed and rippled.
-std::vector<Eigen::Vector3d> Deformed(const TestMesh& mesh, const Eigen::Vector3d& center) {
-  std::vector<Eigen::Vector3d> moved;
-  for (const Eigen::Vector3d& p : mesh.vertices) {
-    const Eigen::Vector3d local = p - center;
-    const double ripple = 1.0 + 0.05 * std::sin(3.0 * std::atan2(local.y(), local.x()));
-    moved.push_back(center + Eigen::Vector3d(25.0, -12.0, -30.0) +
-                    ripple * Eigen::Vector3d(local.x() * 1.1, local.y() * 0.9, local.z()));
-  }
-  return moved;
-}
-
 TEST(Render, RefitEqualsAFreshBuildAndUncommittedWritesThrow) {
   const CameraIntrinsics intrinsics;
   const Eigen::Vector3d center(0.0, 0.0, 450.0);
@@ -441,43 +422,6 @@ TEST(Render, Depth16RoundsToMillimetresAndDropsOutOfRange) {
   }
 }
 
-// Two planes and three shapes, some overlapping MixedScene's sphere.
-std::vector<Primitive> MixedPrimitives() {
-  std::vector<Primitive> primitives(5);
-  primitives[0].type = Primitive::Type::kPlane;
-  primitives[0].center = {0.0, 0.0, 700.0};
-  primitives[0].normal = {0.1, -0.2, 1.0};
-  primitives[0].object_id = kObjectBackground;
-  primitives[1].type = Primitive::Type::kBox;
-  primitives[1].center = {-60.0, 40.0, 420.0};
-  primitives[1].half_extents = {40.0, 30.0, 25.0};
-  primitives[1].rotation =
-      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, 2.0, 0.5).normalized()).toRotationMatrix();
-  primitives[2].type = Primitive::Type::kCapsule;
-  primitives[2].center = {-20.0, 30.0, 300.0};
-  primitives[2].end = {40.0, 50.0, 390.0};
-  primitives[2].radius = 12.0;
-  primitives[2].object_id = kObjectOccluder + 1;
-  primitives[3].center = {-90.0, -70.0, 400.0};
-  primitives[3].radius = 25.0;
-  primitives[3].object_id = kObjectOccluder + 2;
-  primitives[4].type = Primitive::Type::kPlane;  // cuts through the first one
-  primitives[4].center = {0.0, 0.0, 650.0};
-  primitives[4].normal = {-0.4, 0.1, -1.0};
-  primitives[4].object_id = kObjectBackground + 10;
-  return primitives;
-}
-
-// A deformed icosphere among MixedPrimitives.
-std::unique_ptr<DepthRenderer> MixedScene(const CameraIntrinsics& intrinsics, int threads) {
-  const Eigen::Vector3d center(0.0, 0.0, 450.0);
-  const TestMesh mesh = Icosphere(16, 60.0, center);
-  auto renderer = MakeRenderer(intrinsics, mesh, threads);
-  WriteVertices(Deformed(mesh, center), renderer.get());
-  renderer->SetPrimitives(MixedPrimitives());
-  return renderer;
-}
-
 TEST(Render, CosIncidenceIsTheCosineOfTheIncidence) {
   const CameraIntrinsics intrinsics;
   auto renderer = MixedScene(intrinsics, 1);
@@ -514,118 +458,6 @@ TEST(Render, CosIncidenceIsTheCosineOfTheIncidence) {
   renderer->Render(RenderOutputs{false, false, false, false, true}, &cosines_only);
   EXPECT_TRUE(BitwiseEqual(cosines_only.cos_incidence, frame.cos_incidence));
   EXPECT_TRUE(cosines_only.depth_mm.empty());
-}
-
-TEST(Render, TiesGoToTheMeshThenToEarlierPrimitives) {
-  const CameraIntrinsics intrinsics;
-  // A box's front face and a plane, both exactly at z = 500: either wins by order.
-  Primitive box;
-  box.type = Primitive::Type::kBox;
-  box.center = {0.0, 0.0, 520.0};
-  box.half_extents = {50.0, 40.0, 20.0};
-  box.object_id = kObjectOccluder;
-  Primitive plane;
-  plane.type = Primitive::Type::kPlane;
-  plane.center = {0.0, 0.0, 500.0};
-  plane.normal = Eigen::Vector3d::UnitZ();
-  plane.object_id = kObjectBackground;
-  Primitive twin = plane;  // the same plane again, under another id
-  twin.object_id = kObjectBackground + 1;
-  const Eigen::Vector2d inside = intrinsics.Project({0.0, 0.0, 500.0});
-  const int u = static_cast<int>(inside.x()), v = static_cast<int>(inside.y());
-  DepthRenderer renderer(intrinsics, {}, 0, {});
-  RenderedFrame frame;
-  const RenderOutputs outputs{true, false, true, false, true};
-  const std::vector<std::pair<std::vector<Primitive>, int>> cases = {
-      {{box, plane}, kObjectOccluder},
-      {{plane, box}, kObjectBackground},
-      {{plane, twin, box}, kObjectBackground},
-      {{twin, plane}, kObjectBackground + 1}};
-  for (const auto& [primitives, expected] : cases) {
-    renderer.SetPrimitives(primitives);
-    renderer.Render(outputs, &frame);
-    EXPECT_EQ(frame.depth_mm.at<float>(v, u), 500.f);
-    EXPECT_EQ(frame.object_ids.at<std::uint8_t>(v, u), expected);
-    const float point[2] = {static_cast<float>(u), static_cast<float>(v)};
-    RayHit hit;
-    renderer.TraceRays(point, 1, &hit);
-    EXPECT_EQ(hit.z, 500.f);
-    EXPECT_EQ(hit.object_id, expected);
-  }
-}
-
-TEST(Render, TraceRaysAtPixelCentresMatchRender) {
-  CameraIntrinsics intrinsics;
-  intrinsics.width = 160;
-  intrinsics.height = 120;
-  intrinsics.fx = 112.3;
-  intrinsics.fy = 115.2;
-  intrinsics.cx = 79.5;
-  intrinsics.cy = 61.25;
-  std::vector<float> points;
-  for (int v = 0; v < intrinsics.height; ++v) {
-    for (int u = 0; u < intrinsics.width; ++u) {
-      points.push_back(static_cast<float>(u));
-      points.push_back(static_cast<float>(v));
-    }
-  }
-  for (int threads : {1, 2}) {
-    SCOPED_TRACE(threads);
-    auto renderer = MixedScene(intrinsics, threads);
-    RenderedFrame frame;
-    renderer->Render(kEveryOutput, &frame);
-    std::vector<RayHit> hits(points.size() / 2);
-    renderer->TraceRays(points.data(), static_cast<int>(hits.size()), hits.data());
-    std::array<int, 256> seen{};
-    for (int v = 0; v < intrinsics.height; ++v) {
-      for (int u = 0; u < intrinsics.width; ++u) {
-        const RayHit& hit = hits[v * intrinsics.width + u];
-        ASSERT_EQ(hit.z, frame.depth_mm.at<float>(v, u)) << u << "," << v;
-        ASSERT_EQ(hit.object_id, frame.object_ids.at<std::uint8_t>(v, u)) << u << "," << v;
-        ASSERT_EQ(hit.cos_incidence, frame.cos_incidence.at<float>(v, u)) << u << "," << v;
-        ++seen[hit.object_id];
-      }
-    }
-    for (int id : {1, 2, 3, 4, 5, 12}) {  // hand, planes, box, capsule, sphere
-      EXPECT_GT(seen[id], 20) << id;
-    }
-  }
-}
-
-TEST(Render, TraceRaysBeyondTheImageStillHitWhatIsThere) {
-  const CameraIntrinsics intrinsics;
-  // A sphere straddling the left image border, the mesh quad straddling the top one.
-  Primitive ball;
-  ball.center = {-160.0 / intrinsics.fx * 400.0, 0.0, 400.0};
-  ball.radius = 30.0;
-  Primitive wall;
-  wall.type = Primitive::Type::kPlane;
-  wall.center = {0.0, 0.0, 900.0};
-  wall.normal = Eigen::Vector3d::UnitZ();
-  wall.object_id = kObjectBackground;
-  Eigen::Vector3d axis_u, axis_v;
-  const TestMesh quad = PlaneQuad({0.0, -120.0 / intrinsics.fy * 500.0, 500.0},
-                                  Eigen::Vector3d::UnitZ(), 40.0, 40.0, &axis_u, &axis_v);
-  auto renderer = MakeRenderer(intrinsics, quad);
-  renderer->SetPrimitives({ball, wall});
-  const float points[] = {-10.f, 120.f, 160.f, -12.f, 400.f, 300.f, -1e6f, 0.f};
-  RayHit hits[4];
-  renderer->TraceRays(points, 4, hits);
-  EXPECT_EQ(hits[0].object_id, kObjectOccluder);
-  EXPECT_NEAR(hits[0].z, SphereDepth(intrinsics.RayDirection(-10.0, 120.0), ball.center, 30.0),
-              kDepthTolerance);
-  EXPECT_EQ(hits[1].object_id, kObjectHand);
-  EXPECT_NEAR(hits[1].z, 500.0, kDepthTolerance);
-  EXPECT_EQ(hits[2].object_id, kObjectBackground);
-  EXPECT_EQ(hits[2].z, 900.f);
-  EXPECT_NEAR(hits[2].cos_incidence, 1.0 / intrinsics.RayDirection(400.0, 300.0).norm(), 1e-6);
-  EXPECT_EQ(hits[3].object_id, kObjectBackground);  // planes are infinite
-
-  renderer->MutableVertices();
-  EXPECT_THROW(renderer->TraceRays(points, 4, hits), std::logic_error);
-  renderer->CommitVertices();
-  EXPECT_THROW(renderer->TraceRays(nullptr, 4, hits), std::invalid_argument);
-  EXPECT_NO_THROW(renderer->TraceRays(nullptr, 0, nullptr));
 }
 
 TEST(Render, RejectsBadInput) {

@@ -5,13 +5,16 @@
 #define HANDLOOP_TESTS_SIM_RENDER_TEST_SCENES_H_
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <utility>
 #include <vector>
 
@@ -118,6 +121,8 @@ inline std::unique_ptr<DepthRenderer> MakeRenderer(const CameraIntrinsics& intri
 }
 
 inline constexpr RenderOutputs kAllOutputs{true, true, true, true};
+// Every output, cosines included.
+inline constexpr RenderOutputs kEveryOutput{true, true, true, true, true};
 
 // Ray parameter (= z) of the first hit of the ray along `direction` with a sphere,
 // by the geometric construction (not the renderer's quadratic); +inf on a miss.
@@ -140,6 +145,65 @@ inline const Eigen::Vector3d kTiltedPlaneNormal = Eigen::Vector3d(0.25, -0.15, 1
 
 inline double PlaneDepth(const Eigen::Vector3d& direction) {
   return kTiltedPlaneNormal.dot(kTiltedPlanePoint) / kTiltedPlaneNormal.dot(direction);
+}
+
+// Same size, type and bytes, row by row (views included).
+inline bool BitwiseEqual(const cv::Mat& a, const cv::Mat& b) {
+  if (a.rows != b.rows || a.cols != b.cols || a.type() != b.type()) return false;
+  const size_t row_bytes = a.cols * a.elemSize();
+  for (int y = 0; y < a.rows; ++y) {
+    if (std::memcmp(a.ptr(y), b.ptr(y), row_bytes) != 0) return false;
+  }
+  return true;
+}
+
+// The mesh moved, squashed and rippled: a deformation a refit has to follow.
+inline std::vector<Eigen::Vector3d> Deformed(const TestMesh& mesh, const Eigen::Vector3d& center) {
+  std::vector<Eigen::Vector3d> moved;
+  for (const Eigen::Vector3d& p : mesh.vertices) {
+    const Eigen::Vector3d local = p - center;
+    const double ripple = 1.0 + 0.05 * std::sin(3.0 * std::atan2(local.y(), local.x()));
+    moved.push_back(center + Eigen::Vector3d(25.0, -12.0, -30.0) +
+                    ripple * Eigen::Vector3d(local.x() * 1.1, local.y() * 0.9, local.z()));
+  }
+  return moved;
+}
+
+// Two planes and three shapes, some overlapping MixedScene's sphere.
+inline std::vector<Primitive> MixedPrimitives() {
+  std::vector<Primitive> primitives(5);
+  primitives[0].type = Primitive::Type::kPlane;
+  primitives[0].center = {0.0, 0.0, 700.0};
+  primitives[0].normal = {0.1, -0.2, 1.0};
+  primitives[0].object_id = kObjectBackground;
+  primitives[1].type = Primitive::Type::kBox;
+  primitives[1].center = {-60.0, 40.0, 420.0};
+  primitives[1].half_extents = {40.0, 30.0, 25.0};
+  primitives[1].rotation =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, 2.0, 0.5).normalized()).toRotationMatrix();
+  primitives[2].type = Primitive::Type::kCapsule;
+  primitives[2].center = {-20.0, 30.0, 300.0};
+  primitives[2].end = {40.0, 50.0, 390.0};
+  primitives[2].radius = 12.0;
+  primitives[2].object_id = kObjectOccluder + 1;
+  primitives[3].center = {-90.0, -70.0, 400.0};
+  primitives[3].radius = 25.0;
+  primitives[3].object_id = kObjectOccluder + 2;
+  primitives[4].type = Primitive::Type::kPlane;  // cuts through the first one
+  primitives[4].center = {0.0, 0.0, 650.0};
+  primitives[4].normal = {-0.4, 0.1, -1.0};
+  primitives[4].object_id = kObjectBackground + 10;
+  return primitives;
+}
+
+// A deformed icosphere among MixedPrimitives.
+inline std::unique_ptr<DepthRenderer> MixedScene(const CameraIntrinsics& intrinsics, int threads) {
+  const Eigen::Vector3d center(0.0, 0.0, 450.0);
+  const TestMesh mesh = Icosphere(16, 60.0, center);
+  auto renderer = MakeRenderer(intrinsics, mesh, threads);
+  WriteVertices(Deformed(mesh, center), renderer.get());
+  renderer->SetPrimitives(MixedPrimitives());
+  return renderer;
 }
 
 }  // namespace handloop::sim::testing

@@ -13,6 +13,7 @@
 
 #include "sim/render.h"
 #include "sim/tof_sensor.h"
+#include "tests/sim/render_test_scenes.h"
 
 namespace handloop::sim::testing {
 
@@ -96,13 +97,6 @@ class PrimitiveScene {
   DepthRenderer renderer_;
   RenderedFrame ideal_;
 };
-
-inline bool BitwiseEqual(const cv::Mat& a, const cv::Mat& b) {
-  if (a.size() != b.size() || a.type() != b.type()) return false;
-  if (a.empty()) return true;
-  const cv::Mat x = a.isContinuous() ? a : a.clone(), y = b.isContinuous() ? b : b.clone();
-  return std::equal(x.datastart, x.dataend, y.datastart);
-}
 
 inline bool BitwiseEqual(const SensorFrame& a, const SensorFrame& b) {
   return a.delivered == b.delivered && a.timestamp == b.timestamp &&

@@ -105,14 +105,7 @@ class EnergyGradientTest : public ::testing::Test {
   }
 
   double Evaluate(const EnergyTerm& term, const Pose& pose, PoseGradient* gradient) {
-    const PosedSkeleton posed = ForwardKinematics(model_.skeleton, pose);
-    const std::vector<PosedGaussian> gaussians = PoseGaussians(model_, posed);
-    EnergyState state;
-    state.pose = &pose;
-    state.model = &model_;
-    state.posed = &posed;
-    state.gaussians = &gaussians;
-    return term.Evaluate(state, gradient, nullptr);
+    return testing::EvaluateTerm(term, model_, pose, gradient);
   }
 
   CameraIntrinsics intrinsics_;

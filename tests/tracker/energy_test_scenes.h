@@ -10,6 +10,7 @@
 
 #include "tracker/camera.h"
 #include "tracker/depth_gaussians.h"
+#include "tracker/energy_term.h"
 #include "tracker/hand_model.h"
 #include "tracker/pose.h"
 
@@ -55,6 +56,19 @@ inline std::vector<ImageGaussian> ProjectedModel(const HandModel& model, const P
     image.push_back(q);
   }
   return image;
+}
+
+// One term at pose, through an EnergyState as Energy builds it.
+inline double EvaluateTerm(const EnergyTerm& term, const HandModel& model, const Pose& pose,
+                           PoseGradient* gradient) {
+  const PosedSkeleton posed = ForwardKinematics(model.skeleton, pose);
+  const std::vector<PosedGaussian> gaussians = PoseGaussians(model, posed);
+  EnergyState state;
+  state.pose = &pose;
+  state.model = &model;
+  state.posed = &posed;
+  state.gaussians = &gaussians;
+  return term.Evaluate(state, gradient, nullptr);
 }
 
 }  // namespace handloop::tracker::testing

@@ -15,14 +15,7 @@ using testing::BasePose;
 using testing::ProjectedModel;
 
 double Similarity(const SimilarityTerm& term, const HandModel& model, const Pose& pose) {
-  const PosedSkeleton posed = ForwardKinematics(model.skeleton, pose);
-  const std::vector<PosedGaussian> gaussians = PoseGaussians(model, posed);
-  EnergyState state;
-  state.pose = &pose;
-  state.model = &model;
-  state.posed = &posed;
-  state.gaussians = &gaussians;
-  return term.Evaluate(state, nullptr, nullptr);
+  return testing::EvaluateTerm(term, model, pose, nullptr);
 }
 
 TEST(DepthSimilarityFactorTest, FallsLinearlyToZeroAtTwoSigma) {
