@@ -1,0 +1,103 @@
+#include "tracker/tracker_config.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace handloop::tracker {
+namespace {
+
+std::string ErrorOf(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const std::invalid_argument& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST(TrackerConfigTest, DefaultsAreValidAndThePapers) {
+  const TrackerConfig config;
+  EXPECT_NO_THROW(ValidateTrackerConfig(config));
+  EXPECT_EQ(config.weights.collision, 1.0);
+  EXPECT_EQ(config.weights.limits, 0.2);
+  EXPECT_EQ(config.weights.smoothness, 1.0);
+  EXPECT_EQ(config.optimizer.iterations, 10);
+  EXPECT_EQ(config.particles.count, 2);
+  EXPECT_EQ(config.depth.max_depth_range_mm, 20.0);
+}
+
+TEST(TrackerConfigTest, SetsEveryKindOfKey) {
+  const TrackerConfig config = TrackerConfigFromMap({{"iterations", "25"},
+                                                     {"weight_collision", "0.5"},
+                                                     {"fit_hand_shape", "true"},
+                                                     {"seed", "18446744073709551615"},
+                                                     {"far_mm", "800"}});
+  EXPECT_EQ(config.optimizer.iterations, 25);
+  EXPECT_EQ(config.weights.collision, 0.5);
+  EXPECT_TRUE(config.hand_fit.enabled);
+  EXPECT_EQ(config.particles.seed, 18446744073709551615ULL);
+  EXPECT_EQ(config.depth.far_mm, 800.0);
+}
+
+TEST(TrackerConfigTest, ValuesRoundTripThroughText) {
+  TrackerConfig config;
+  config.exponent_cutoff = 7.25;
+  config.particles.alpha_sigma = 0.1;
+  config.hand_fit.steps = 5;
+  const TrackerConfig back = TrackerConfigFromMap(TrackerConfigValues(config));
+  EXPECT_EQ(TrackerConfigValues(back), TrackerConfigValues(config));
+  EXPECT_EQ(back.exponent_cutoff, 7.25);
+  EXPECT_EQ(back.particles.alpha_sigma, 0.1);
+  // Help names every key.
+  const std::string help = TrackerKeysHelp();
+  for (const auto& [key, value] : TrackerConfigValues(config)) {
+    EXPECT_NE(help.find("  " + key + " ("), std::string::npos) << key;
+  }
+}
+
+TEST(TrackerConfigTest, RefusesBadKeysAndValuesNamingThem) {
+  TrackerConfig config;
+  const auto set = [&](const char* key, const char* value) {
+    return ErrorOf([&] { SetTrackerKey(&config, key, value); });
+  };
+  EXPECT_NE(set("iteratons", "3").find("unknown tracker key 'iteratons'"), std::string::npos);
+  EXPECT_NE(set("iteratons", "3").find("iterations"), std::string::npos);  // lists the known
+  EXPECT_NE(set("weight_collision", "nan").find("'weight_collision'"), std::string::npos);
+  EXPECT_NE(set("weight_collision", "inf").find("not a finite number"), std::string::npos);
+  EXPECT_NE(set("weight_collision", "-1").find("outside [0, 1000]"), std::string::npos);
+  EXPECT_NE(set("iterations", "2.5").find("not an integer"), std::string::npos);
+  EXPECT_NE(set("iterations", "").find("not an integer"), std::string::npos);
+  EXPECT_NE(set("particles", "0").find("outside [1, 64]"), std::string::npos);
+  EXPECT_NE(set("fit_hand_shape", "yes").find("not true or false"), std::string::npos);
+  EXPECT_NE(set("seed", "-1").find("'seed'"), std::string::npos);
+  EXPECT_EQ(TrackerConfigValues(config), TrackerConfigValues(TrackerConfig()));  // unchanged
+  EXPECT_THROW(SplitKeyValue("iterations"), std::invalid_argument);
+  EXPECT_THROW(SplitKeyValue("=3"), std::invalid_argument);
+  EXPECT_EQ(SplitKeyValue("a=b=c"), (std::pair<std::string, std::string>("a", "b=c")));
+}
+
+TEST(TrackerConfigTest, ValidationCatchesNanAndInconsistencySetInCode) {
+  TrackerConfig config;
+  config.weights.smoothness = std::nan("");
+  EXPECT_NE(ErrorOf([&] { ValidateTrackerConfig(config); }).find("weight_smoothness"),
+            std::string::npos);
+  config = TrackerConfig();
+  config.optimizer.joint_step = std::nan("");
+  EXPECT_NE(ErrorOf([&] { ValidateTrackerConfig(config); }).find("joint_step"), std::string::npos);
+  config = TrackerConfig();
+  config.depth.near_mm = 700;
+  EXPECT_NE(ErrorOf([&] { ValidateTrackerConfig(config); }).find("near_mm"), std::string::npos);
+  config = TrackerConfig();
+  config.depth.max_quad_size = 12;
+  EXPECT_NE(ErrorOf([&] { ValidateTrackerConfig(config); }).find("powers of two"),
+            std::string::npos);
+  config = TrackerConfig();
+  config.depth.median_kernel = 4;
+  EXPECT_THROW(ValidateTrackerConfig(config), std::invalid_argument);
+  EXPECT_THROW(TrackerConfigFromMap({{"near_mm", "650"}}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace handloop::tracker

@@ -1,0 +1,192 @@
+// The Tracker on simulated depth: initialization and recovery from depth alone,
+// tracking a motion, loss, determinism across thread counts, and bad input. The
+// simulator's ground truth only scores the results here; the tracker never sees it.
+#include "tracker/tracker.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <vector>
+
+#include "tests/tracker/simulated_frames.h"
+
+namespace handloop::tracker {
+namespace {
+
+struct Sequence {
+  std::vector<cv::Mat> depth;
+  std::vector<std::array<Eigen::Vector3d, sim::kNumKeypoints>> truth;
+};
+
+// frames frames of a motion from pose `from` to pose `to` (each DOF linearly),
+// rendered through the senz3d model at 60 fps.
+Sequence Interpolated(const sim::SceneState& from, const sim::SceneState& to, int frames,
+                      std::uint64_t seed = 5) {
+  sim::SimulatedCamera camera(DefaultRig(), sim::CameraIntrinsics(),
+                              sim::LoadSensorProfile("senz3d").parameters, seed);
+  Sequence sequence;
+  for (int i = 0; i < frames; ++i) {
+    const double t = frames > 1 ? static_cast<double>(i) / (frames - 1) : 0.0;
+    sim::SceneState scene = from;
+    for (int dof = 0; dof < kNumDofs; ++dof) {
+      scene.hand_pose.dofs[dof] = (1 - t) * from.hand_pose.dofs[dof] + t * to.hand_pose.dofs[dof];
+    }
+    sim::CapturedFrame frame;
+    camera.Capture(scene, i, i / 60.0, &frame);
+    sequence.depth.push_back(frame.sensor.depth.clone());
+    sequence.truth.push_back(frame.truth.keypoints_camera);
+  }
+  return sequence;
+}
+
+TEST(TrackerTest, InitializesFromDepthAlone) {
+  const std::vector<std::pair<std::string, double>> cases = {
+      {"open", 0.0}, {"relaxed", 0.6}, {"open", -0.8}, {"count_3", 0.3}, {"tiger_grasp", -0.4}};
+  for (const auto& [name, roll] : cases) {
+    const Sequence sequence =
+        Interpolated(NamedPoseScene(name, 30, 380, roll), NamedPoseScene(name, 30, 380, roll), 1);
+    Tracker tracker{CameraIntrinsics()};
+    const TrackResult result = tracker.Track(sequence.depth[0], 0.0);
+    const double error = MeanFingertipError(result.keypoints, sequence.truth[0]);
+    std::cout << name << " roll " << roll << ": " << TrackingStatusName(result.status)
+              << ", energy " << result.energy << ", fingertip error " << error << " mm, "
+              << result.counters.initialization_trials << " trials, "
+              << result.timings.initialization_ms << " ms\n";
+    EXPECT_EQ(result.status, TrackingStatus::kReinitialized) << name;
+    EXPECT_TRUE(result.has_pose);
+    EXPECT_LT(error, 15.0) << name << " roll " << roll;
+  }
+}
+
+TEST(TrackerTest, TracksAMotion) {
+  sim::SceneState from = NamedPoseScene("open", 40, 420, 0.1);
+  sim::SceneState to = NamedPoseScene("tiger_grasp", -10, 360, -0.3);
+  const Sequence sequence = Interpolated(from, to, 40);
+  Tracker tracker{CameraIntrinsics()};
+  double worst = 0.0, sum = 0.0;
+  for (size_t i = 0; i < sequence.depth.size(); ++i) {
+    const TrackResult result = tracker.Track(sequence.depth[i], i / 60.0);
+    const double error = MeanFingertipError(result.keypoints, sequence.truth[i]);
+    worst = std::max(worst, error);
+    sum += error;
+    EXPECT_EQ(result.status, i == 0 ? TrackingStatus::kReinitialized : TrackingStatus::kTracking)
+        << "frame " << i;
+  }
+  std::cout << "mean fingertip error " << sum / sequence.depth.size() << " mm, worst " << worst
+            << " mm\n";
+  EXPECT_LT(sum / sequence.depth.size(), 12.0);
+}
+
+TEST(TrackerTest, LosesTheHandWithoutDataAndRecoversWhenItReturns) {
+  const Sequence sequence = Interpolated(NamedPoseScene("open", 20, 400, 0.2),
+                                         NamedPoseScene("relaxed", 30, 390, 0.25), 12);
+  const cv::Mat empty_view = cv::Mat::zeros(240, 320, CV_16UC1);
+  Tracker tracker{CameraIntrinsics()};
+  std::vector<TrackingStatus> statuses;
+  for (int i = 0; i < 12; ++i) {
+    // Frames 4-7: the hand is gone (nothing in the working volume).
+    const bool gone = i >= 4 && i < 8;
+    const TrackResult result = tracker.Track(gone ? empty_view : sequence.depth[i], i / 60.0);
+    statuses.push_back(result.status);
+    EXPECT_TRUE(result.pose.allFinite());
+    if (!gone) {
+      EXPECT_LT(MeanFingertipError(result.keypoints, sequence.truth[i]), 10.0) << "frame " << i;
+    }
+  }
+  using S = TrackingStatus;
+  const std::vector<TrackingStatus> expected = {
+      S::kReinitialized, S::kTracking, S::kTracking,      S::kTracking, S::kLost,     S::kLost,
+      S::kLost,          S::kLost,     S::kReinitialized, S::kTracking, S::kTracking, S::kTracking};
+  EXPECT_EQ(statuses, expected);
+}
+
+TEST(TrackerTest, LowEnergyForLostFramesInARowMeansLost) {
+  // A flat board where the hand was: data, but no hand in it.
+  const Sequence sequence =
+      Interpolated(NamedPoseScene("open", 20, 400), NamedPoseScene("open", 20, 400), 1);
+  cv::Mat board = cv::Mat::zeros(240, 320, CV_16UC1);
+  board(cv::Rect(100, 60, 120, 120)).setTo(420);
+  TrackerConfig config;
+  config.initialization.lost_frames = 3;
+  Tracker tracker(CameraIntrinsics(), config);
+  EXPECT_EQ(tracker.Track(sequence.depth[0], 0.0).status, TrackingStatus::kReinitialized);
+  std::vector<TrackingStatus> statuses;
+  for (int i = 1; i <= 5; ++i) {
+    const TrackResult result = tracker.Track(board, i / 60.0);
+    EXPECT_LT(result.energy, config.initialization.lost_energy);
+    statuses.push_back(result.status);
+  }
+  using S = TrackingStatus;
+  EXPECT_EQ(statuses, (std::vector<TrackingStatus>{S::kTracking, S::kTracking, S::kLost, S::kLost,
+                                                   S::kLost}));
+}
+
+TEST(TrackerTest, IdenticalWithOneAndTwoThreads) {
+  const Sequence sequence = Interpolated(NamedPoseScene("open", 40, 420, 0.1),
+                                         NamedPoseScene("count_3", 0, 380, -0.2), 10);
+  std::vector<TrackResult> results[2];
+  for (int threads : {1, 2}) {
+    TrackerConfig config;
+    config.threads = threads;
+    config.particles.count = 3;
+    Tracker tracker(CameraIntrinsics(), config);
+    for (size_t i = 0; i < sequence.depth.size(); ++i) {
+      results[threads - 1].push_back(tracker.Track(sequence.depth[i], i / 60.0));
+    }
+  }
+  for (size_t i = 0; i < sequence.depth.size(); ++i) {
+    const TrackResult& a = results[0][i];
+    const TrackResult& b = results[1][i];
+    EXPECT_EQ(a.status, b.status);
+    for (int dof = 0; dof < kNumDofs; ++dof) EXPECT_EQ(a.pose[dof], b.pose[dof]) << i << " " << dof;
+    EXPECT_EQ(a.energy, b.energy);
+    EXPECT_EQ(a.winning_particle, b.winning_particle);
+    EXPECT_EQ(a.counters.quads, b.counters.quads);
+    EXPECT_EQ(a.counters.gaussian_pairs, b.counters.gaussian_pairs);
+    EXPECT_EQ(a.counters.evaluations, b.counters.evaluations);
+    EXPECT_EQ(a.counters.iterations, b.counters.iterations);
+  }
+  // Three particles did differ: not every frame's winner is particle 0.
+  int other_winners = 0;
+  for (const TrackResult& r : results[0]) other_winners += r.winning_particle > 0;
+  EXPECT_GT(other_winners, 0);
+}
+
+TEST(TrackerTest, RefusesBadFramesAndIntrinsics) {
+  Tracker tracker{CameraIntrinsics()};
+  const auto refuses = [&](const cv::Mat& depth, double timestamp, const std::string& words) {
+    try {
+      tracker.Track(depth, timestamp);
+      ADD_FAILURE() << "accepted: " << words;
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find(words), std::string::npos) << error.what();
+    }
+  };
+  refuses(cv::Mat(), 0.0, "empty");
+  refuses(cv::Mat::zeros(240, 320, CV_32FC1), 0.0, "CV_16UC1");
+  refuses(cv::Mat::zeros(240, 320, CV_16UC3), 0.0, "CV_16UC1");
+  refuses(cv::Mat::zeros(120, 160, CV_16UC1), 0.0, "160 x 120");
+  refuses(cv::Mat::zeros(240, 320, CV_16UC1), std::nan(""), "timestamp");
+
+  // An all-zero frame and one of DepthSense codes only are no hand: lost, finite.
+  for (const std::uint16_t value : {std::uint16_t{0}, std::uint16_t{32001}}) {
+    const TrackResult result = tracker.Track(cv::Mat(240, 320, CV_16UC1, cv::Scalar(value)), 1.0);
+    EXPECT_EQ(result.status, TrackingStatus::kLost);
+    EXPECT_FALSE(result.has_pose);
+    EXPECT_TRUE(result.pose.allFinite());
+    for (const auto& k : result.keypoints) EXPECT_TRUE(k.allFinite());
+  }
+
+  for (const double focal : {0.0, -200.0, std::nan(""), HUGE_VAL}) {
+    CameraIntrinsics intrinsics;
+    intrinsics.fy = focal;
+    EXPECT_THROW(Tracker{intrinsics}, std::invalid_argument) << focal;
+  }
+  CameraIntrinsics no_size;
+  no_size.width = 0;
+  EXPECT_THROW(Tracker{no_size}, std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace handloop::tracker

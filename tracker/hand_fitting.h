@@ -1,0 +1,51 @@
+// Per-user hand model (paper section 6): the default model scaled by hand length,
+// width and Gaussian sigma, the scales found by a greedy search over a fixed grid
+// each, maximizing equation 2 summed over the first frames of a sequence.
+#ifndef HANDLOOP_TRACKER_HAND_FITTING_H_
+#define HANDLOOP_TRACKER_HAND_FITTING_H_
+
+#include <vector>
+
+#include "tracker/camera.h"
+#include "tracker/depth_gaussians.h"
+#include "tracker/energy.h"
+#include "tracker/optimizer.h"
+#include "tracker/tracker_config.h"
+
+namespace handloop::tracker {
+
+struct HandScales {
+  double length = 1.0;
+  double width = 1.0;
+  double sigma = 1.0;
+};
+
+// One frame the fit scores: its Gaussians and the pose tracked on it.
+struct HandFitFrame {
+  std::vector<ImageGaussian> image;
+  Pose pose = Pose::Zero();
+};
+
+struct HandFitResult {
+  HandScales scales;
+  HandModel model;
+  double energy = 0.0;           // the summed energy at the chosen scales
+  std::vector<Pose> poses;       // each frame's pose re-optimized for the chosen model
+  int candidates = 0;            // scale triples scored
+  std::int64_t evaluations = 0;  // energy evaluations
+};
+
+// Greedy coordinate search: config.rounds passes over (length, width, sigma); each
+// scale in turn tries config.steps values evenly spaced in [min_scale, max_scale]
+// with the other two fixed, and keeps the best (the current value on ties). A
+// candidate's score is the energy summed over frames after config.pose_iterations
+// optimizer iterations from each frame's pose (the pose moves with the model).
+// Deterministic. Throws std::invalid_argument for no frames or a config out of range.
+HandFitResult FitHandScales(const HandModel& base, const CameraIntrinsics& intrinsics,
+                            const std::vector<HandFitFrame>& frames, const HandFitConfig& config,
+                            const EnergyWeights& weights, double exponent_cutoff,
+                            const OptimizerConfig& optimizer);
+
+}  // namespace handloop::tracker
+
+#endif  // HANDLOOP_TRACKER_HAND_FITTING_H_

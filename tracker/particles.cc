@@ -1,0 +1,45 @@
+#include "tracker/particles.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace handloop::tracker {
+namespace {
+
+std::uint64_t SplitMix64(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// (0, 1]: never 0, so the logarithm below is finite.
+double Unit(std::uint64_t bits) { return (static_cast<double>(bits >> 11) + 1.0) * 0x1.0p-53; }
+
+}  // namespace
+
+double HashedNormal(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
+  const std::uint64_t h1 = SplitMix64(SplitMix64(SplitMix64(SplitMix64(seed) ^ a) ^ b) ^ c);
+  const std::uint64_t h2 = SplitMix64(h1);
+  return std::sqrt(-2.0 * std::log(Unit(h1))) * std::cos(2.0 * M_PI * Unit(h2));
+}
+
+std::vector<Particle> ExtrapolatedParticles(const Pose& previous, const Pose& before_previous,
+                                            const ParticleConfig& config, std::int64_t frame) {
+  std::vector<Particle> particles(static_cast<size_t>(std::max(config.count, 0)));
+  const Pose velocity = previous - before_previous;
+  for (size_t i = 0; i < particles.size(); ++i) {
+    for (int dof = 0; dof < kNumDofs; ++dof) {
+      const double alpha =
+          i == 0
+              ? config.alpha_mean
+              : config.alpha_mean + config.alpha_sigma *
+                                        HashedNormal(config.seed, static_cast<std::uint64_t>(frame),
+                                                     i, static_cast<std::uint64_t>(dof));
+      particles[i].start[dof] = previous[dof] + alpha * velocity[dof];
+    }
+  }
+  return particles;
+}
+
+}  // namespace handloop::tracker

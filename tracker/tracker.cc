@@ -1,0 +1,265 @@
+#include "tracker/tracker.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "tracker/depth_gaussians.h"
+#include "tracker/energy.h"
+#include "tracker/hand_blob.h"
+#include "tracker/initialization.h"
+#include "tracker/optimizer.h"
+#include "tracker/particles.h"
+
+namespace handloop::tracker {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MillisecondsSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+void CheckIntrinsics(const CameraIntrinsics& k) {
+  if (!(k.fx > 0.0 && std::isfinite(k.fx)) || !(k.fy > 0.0 && std::isfinite(k.fy)) ||
+      !std::isfinite(k.cx) || !std::isfinite(k.cy) || k.width <= 0 || k.height <= 0) {
+    throw std::invalid_argument(
+        "Tracker: intrinsics need finite focal lengths > 0, a finite principal point and a "
+        "positive image size (got fx " +
+        std::to_string(k.fx) + ", fy " + std::to_string(k.fy) + ", " + std::to_string(k.width) +
+        " x " + std::to_string(k.height) + ")");
+  }
+}
+
+}  // namespace
+
+std::string_view TrackingStatusName(TrackingStatus status) {
+  switch (status) {
+    case TrackingStatus::kTracking:
+      return "tracking";
+    case TrackingStatus::kLost:
+      return "lost";
+    case TrackingStatus::kReinitialized:
+      return "reinitialized";
+  }
+  return "unknown";
+}
+
+struct Tracker::State {
+  CameraIntrinsics intrinsics;
+  TrackerConfig config;
+  HandModel model;
+  HandScales scales;
+  DepthGaussiansBuilder builder;
+  DepthGaussians gaussians;
+  // One energy per worker thread; every particle's result is independent of which
+  // one it ran on (they hold the same model, image and history).
+  std::vector<Energy> energies;
+  std::int64_t frames = 0;
+  bool has_pose = false;
+  bool lost = true;  // initialize on the next frame with a blob
+  int bad_frames = 0;
+  Pose previous = Pose::Zero(), before_previous = Pose::Zero();
+  bool fitted = false;
+  std::vector<HandFitFrame> fit_frames;
+
+  State(const CameraIntrinsics& k, const TrackerConfig& c)
+      : intrinsics(k), config(c), model(DefaultHandModel()), builder(c.depth) {
+    MakeEnergies();
+  }
+
+  void MakeEnergies() {
+    energies.clear();
+    const int workers = std::max(1, std::min(config.threads, config.particles.count));
+    const auto factor = std::make_shared<DepthSimilarityFactor>();
+    for (int i = 0; i < workers; ++i) {
+      energies.emplace_back(model, intrinsics, factor, config.weights, config.exponent_cutoff);
+    }
+  }
+
+  void SetImage() {
+    for (Energy& energy : energies) {
+      energy.SetImage(gaussians.gaussians);
+      energy.ResetCounters();
+    }
+  }
+
+  void AddCounters(TrackerCounters* counters) const {
+    for (const Energy& energy : energies) {
+      counters->gaussian_pairs += energy.counters().gaussian_pairs;
+      counters->evaluations += energy.counters().evaluations;
+    }
+  }
+
+  // Optimizes every particle; returns the results in particle order.
+  std::vector<OptimizerResult> OptimizeParticles(const std::vector<Particle>& particles) {
+    std::vector<OptimizerResult> results(particles.size());
+    for (Energy& energy : energies) energy.smoothness().SetHistory(previous, before_previous);
+    const auto run = [&](size_t worker) {
+      for (size_t i = worker; i < particles.size(); i += energies.size()) {
+        results[i] = MaximizeEnergy(energies[worker], particles[i].start, config.optimizer);
+      }
+    };
+    if (energies.size() == 1) {
+      run(0);
+    } else {
+      std::vector<std::thread> threads;
+      for (size_t worker = 1; worker < energies.size(); ++worker) threads.emplace_back(run, worker);
+      run(0);
+      for (std::thread& thread : threads) thread.join();
+    }
+    return results;
+  }
+
+  void Initialize(TrackResult* result) {
+    const Clock::time_point start = Clock::now();
+    const std::optional<HandBlob> blob =
+        FindNearestBlob(gaussians.filtered, intrinsics, config.initialization.min_blob_pixels);
+    if (blob) {
+      const InitializationResult init =
+          InitializeFromBlob(energies[0], *blob, config.initialization, config.optimizer);
+      result->counters.initialization_trials = init.trials;
+      result->counters.iterations += init.iterations;
+      if (std::isfinite(init.energy) && init.pose.allFinite() &&
+          init.energy >= config.initialization.reinitialize_energy) {
+        result->status = TrackingStatus::kReinitialized;
+        result->pose = init.pose;
+        result->energy = init.energy;
+        previous = before_previous = init.pose;
+        has_pose = true;
+        lost = false;
+        bad_frames = 0;
+      }
+    }
+    result->timings.initialization_ms = MillisecondsSince(start);
+  }
+
+  void TrackParticles(TrackResult* result) {
+    const Clock::time_point start = Clock::now();
+    const std::vector<Particle> particles =
+        ExtrapolatedParticles(previous, before_previous, config.particles, frames);
+    const std::vector<OptimizerResult> optimized = OptimizeParticles(particles);
+    int winner = -1;
+    for (size_t i = 0; i < optimized.size(); ++i) {
+      result->counters.iterations += optimized[i].iterations;
+      const bool usable = std::isfinite(optimized[i].energy) && optimized[i].pose.allFinite();
+      if (usable && (winner < 0 || optimized[i].energy > optimized[winner].energy)) {
+        winner = static_cast<int>(i);
+      }
+    }
+    result->counters.particles = static_cast<std::int64_t>(particles.size());
+    result->timings.optimization_ms = MillisecondsSince(start);
+    if (winner < 0 || optimized[winner].energy < config.initialization.lost_energy) {
+      ++bad_frames;
+    } else {
+      bad_frames = 0;
+    }
+    if (winner >= 0) {
+      result->pose = optimized[winner].pose;
+      result->energy = optimized[winner].energy;
+      result->winning_particle = winner;
+      before_previous = previous;
+      previous = result->pose;
+    } else {
+      result->pose = previous;
+    }
+    if (bad_frames >= config.initialization.lost_frames) {
+      lost = true;
+      result->status = TrackingStatus::kLost;
+      result->winning_particle = -1;
+    } else {
+      result->status = TrackingStatus::kTracking;
+    }
+  }
+
+  // Collects the first good frames; once there are enough, refits the model.
+  void FitHand(TrackResult* result) {
+    if (!config.hand_fit.enabled || fitted || result->status == TrackingStatus::kLost) return;
+    fit_frames.push_back({gaussians.gaussians, result->pose});
+    if (static_cast<int>(fit_frames.size()) < config.hand_fit.frames) return;
+    const Clock::time_point start = Clock::now();
+    const HandFitResult fit =
+        FitHandScales(DefaultHandModel(), intrinsics, fit_frames, config.hand_fit, config.weights,
+                      config.exponent_cutoff, config.optimizer);
+    model = fit.model;
+    scales = fit.scales;
+    MakeEnergies();
+    SetImage();
+    const size_t n = fit.poses.size();
+    previous = fit.poses[n - 1];
+    before_previous = n > 1 ? fit.poses[n - 2] : previous;
+    result->pose = previous;
+    result->energy = energies[0].Evaluate(previous, nullptr);
+    result->counters.evaluations += fit.evaluations;
+    fitted = true;
+    fit_frames.clear();
+    result->timings.hand_fit_ms = MillisecondsSince(start);
+  }
+};
+
+Tracker::Tracker(const CameraIntrinsics& intrinsics, const TrackerConfig& config) {
+  CheckIntrinsics(intrinsics);
+  ValidateTrackerConfig(config);
+  state_ = std::make_unique<State>(intrinsics, config);
+}
+
+Tracker::~Tracker() = default;
+Tracker::Tracker(Tracker&&) noexcept = default;
+Tracker& Tracker::operator=(Tracker&&) noexcept = default;
+
+TrackResult Tracker::Track(const cv::Mat& depth, double timestamp_s) {
+  State& s = *state_;
+  if (depth.empty()) throw std::invalid_argument("Tracker::Track: the depth frame is empty");
+  if (depth.type() != CV_16UC1) {
+    throw std::invalid_argument("Tracker::Track: the depth frame must be CV_16UC1 (16-bit mm)");
+  }
+  if (depth.cols != s.intrinsics.width || depth.rows != s.intrinsics.height) {
+    throw std::invalid_argument("Tracker::Track: the depth frame is " + std::to_string(depth.cols) +
+                                " x " + std::to_string(depth.rows) + ", the intrinsics say " +
+                                std::to_string(s.intrinsics.width) + " x " +
+                                std::to_string(s.intrinsics.height));
+  }
+  if (!std::isfinite(timestamp_s)) {
+    throw std::invalid_argument("Tracker::Track: the timestamp is not finite");
+  }
+  const Clock::time_point start = Clock::now();
+  TrackResult result;
+  result.pose = s.previous;
+
+  const Clock::time_point preprocess = Clock::now();
+  s.builder.Compute(depth, &s.gaussians);
+  s.SetImage();
+  result.counters.quads = s.gaussians.stats.leaves;
+  result.timings.preprocess_ms = MillisecondsSince(preprocess);
+
+  if (s.gaussians.stats.pixels_used < s.config.initialization.min_blob_pixels) {
+    s.lost = true;  // no data: nothing to track
+  } else if (s.lost) {
+    s.Initialize(&result);
+  } else {
+    s.TrackParticles(&result);
+  }
+  s.FitHand(&result);
+  s.AddCounters(&result.counters);
+
+  result.has_pose = s.has_pose;
+  if (!result.pose.allFinite()) result.pose = Pose::Zero();  // never reached on finite input
+  result.keypoints = ForwardKinematics(s.model.skeleton, result.pose).Keypoints();
+  result.hand_scales = s.scales;
+  ++s.frames;
+  result.timings.total_ms = MillisecondsSince(start);
+  return result;
+}
+
+void Tracker::Reset() {
+  state_->lost = true;
+  state_->bad_frames = 0;
+}
+
+const HandModel& Tracker::model() const { return state_->model; }
+const TrackerConfig& Tracker::config() const { return state_->config; }
+std::int64_t Tracker::frames() const { return state_->frames; }
+
+}  // namespace handloop::tracker

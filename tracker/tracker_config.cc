@@ -1,0 +1,262 @@
+#include "tracker/tracker_config.h"
+
+#include <charconv>
+#include <cmath>
+#include <cstdlib>
+#include <functional>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace handloop::tracker {
+namespace {
+
+enum class KeyType { kReal, kInteger, kBoolean };
+
+// One key: where its value lives in a config, its type and range.
+struct Key {
+  const char* name;
+  KeyType type;
+  double lower;
+  double upper;
+  const char* meaning;
+  std::function<double*(TrackerConfig&)> real;
+  std::function<int*(TrackerConfig&)> integer;
+  std::function<bool*(TrackerConfig&)> boolean;
+  std::function<std::uint64_t*(TrackerConfig&)> seed;
+};
+
+Key Real(const char* name, double lower, double upper, const char* meaning,
+         std::function<double*(TrackerConfig&)> field) {
+  return {name, KeyType::kReal, lower, upper, meaning, std::move(field), {}, {}, {}};
+}
+Key Integer(const char* name, double lower, double upper, const char* meaning,
+            std::function<int*(TrackerConfig&)> field) {
+  return {name, KeyType::kInteger, lower, upper, meaning, {}, std::move(field), {}, {}};
+}
+Key Boolean(const char* name, const char* meaning, std::function<bool*(TrackerConfig&)> field) {
+  return {name, KeyType::kBoolean, 0, 1, meaning, {}, {}, std::move(field), {}};
+}
+
+constexpr double kHuge = 1e9;
+
+const std::vector<Key>& Keys() {
+  static const std::vector<Key> keys = [] {
+    std::vector<Key> k;
+    using C = TrackerConfig;
+    k.push_back(Real("near_mm", 1, 32000, "working volume near limit",
+                     [](C& c) { return &c.depth.near_mm; }));
+    k.push_back(
+        Real("far_mm", 1, 32000, "working volume far limit", [](C& c) { return &c.depth.far_mm; }));
+    k.push_back(Integer("median_kernel", 1, 5, "median filter side: 1 (off), 3 or 5",
+                        [](C& c) { return &c.depth.median_kernel; }));
+    k.push_back(Real("max_depth_range_mm", 0, 1000, "epsilon_c: a quad splits above this range",
+                     [](C& c) { return &c.depth.max_depth_range_mm; }));
+    k.push_back(Integer("max_quad_size", 1, 256, "root quad side, a power of two",
+                        [](C& c) { return &c.depth.max_quad_size; }));
+    k.push_back(Integer("min_quad_size", 1, 256, "smallest quad side, a power of two",
+                        [](C& c) { return &c.depth.min_quad_size; }));
+    k.push_back(Real("weight_collision", 0, 1000, "w_c of equation 2",
+                     [](C& c) { return &c.weights.collision; }));
+    k.push_back(Real("weight_limits", 0, 1000, "w_l of equation 2",
+                     [](C& c) { return &c.weights.limits; }));
+    k.push_back(Real("weight_smoothness", 0, 1000, "w_s of equation 2",
+                     [](C& c) { return &c.weights.smoothness; }));
+    k.push_back(Real("exponent_cutoff", 0.5, 100, "overlap pairs beyond exp(-cutoff) are skipped",
+                     [](C& c) { return &c.exponent_cutoff; }));
+    k.push_back(Integer("iterations", 0, 1000, "optimizer iterations per particle and frame",
+                        [](C& c) { return &c.optimizer.iterations; }));
+    k.push_back(Real("translation_step_mm", 1e-6, 100, "first step of translation DOFs",
+                     [](C& c) { return &c.optimizer.translation_step_mm; }));
+    k.push_back(Real("global_rotation_step", 1e-6, 1, "first step of global rotations, rad",
+                     [](C& c) { return &c.optimizer.global_rotation_step; }));
+    k.push_back(Real("joint_step", 1e-6, 1, "first step of joint angles, rad",
+                     [](C& c) { return &c.optimizer.joint_step; }));
+    k.push_back(Real("step_grow", 1, 10, "step factor while a derivative keeps its sign",
+                     [](C& c) { return &c.optimizer.grow; }));
+    k.push_back(Real("step_shrink", 1e-6, 0.999999, "step factor when a derivative flips",
+                     [](C& c) { return &c.optimizer.shrink; }));
+    k.push_back(Integer("particles", 1, 64, "pose particles per frame",
+                        [](C& c) { return &c.particles.count; }));
+    k.push_back(Real("particle_alpha_mean", -10, 10, "mean extrapolation factor",
+                     [](C& c) { return &c.particles.alpha_mean; }));
+    k.push_back(Real("particle_alpha_sigma", 0, 10, "spread of the extrapolation factors",
+                     [](C& c) { return &c.particles.alpha_sigma; }));
+    Key seed{"seed", KeyType::kInteger, 0, 1.8e19, "particle random seed", {}, {}, {}, {}};
+    seed.seed = [](C& c) { return &c.particles.seed; };
+    k.push_back(seed);
+    k.push_back(Integer("min_blob_pixels", 1, 1e7, "pixels of the smallest hand blob",
+                        [](C& c) { return &c.initialization.min_blob_pixels; }));
+    k.push_back(Integer("init_iterations", 0, 1000, "iterations per initial orientation",
+                        [](C& c) { return &c.initialization.iterations; }));
+    k.push_back(Integer("init_final_iterations", 0, 1000, "iterations on the best orientation",
+                        [](C& c) { return &c.initialization.final_iterations; }));
+    k.push_back(Real("lost_energy", -kHuge, kHuge, "energy below which a frame counts as bad",
+                     [](C& c) { return &c.initialization.lost_energy; }));
+    k.push_back(Integer("lost_frames", 1, 100000, "bad frames in a row before lost",
+                        [](C& c) { return &c.initialization.lost_frames; }));
+    k.push_back(Real("reinitialize_energy", -kHuge, kHuge, "energy that ends a loss",
+                     [](C& c) { return &c.initialization.reinitialize_energy; }));
+    k.push_back(Boolean("fit_hand_shape", "per-user hand model fitting (section 6)",
+                        [](C& c) { return &c.hand_fit.enabled; }));
+    k.push_back(Integer("fit_frames", 1, 100, "frames the hand fit uses",
+                        [](C& c) { return &c.hand_fit.frames; }));
+    k.push_back(Real("fit_min_scale", 0.3, 1, "smallest scale the fit tries",
+                     [](C& c) { return &c.hand_fit.min_scale; }));
+    k.push_back(Real("fit_max_scale", 1, 3, "largest scale the fit tries",
+                     [](C& c) { return &c.hand_fit.max_scale; }));
+    k.push_back(Integer("fit_steps", 2, 101, "values tried per scale",
+                        [](C& c) { return &c.hand_fit.steps; }));
+    k.push_back(Integer("fit_rounds", 1, 10, "passes over the three scales",
+                        [](C& c) { return &c.hand_fit.rounds; }));
+    k.push_back(Integer("fit_pose_iterations", 0, 100, "pose iterations per fit candidate",
+                        [](C& c) { return &c.hand_fit.pose_iterations; }));
+    k.push_back(
+        Integer("threads", 1, 64, "threads for the particles", [](C& c) { return &c.threads; }));
+    return k;
+  }();
+  return keys;
+}
+
+const Key& FindKey(std::string_view name) {
+  for (const Key& key : Keys()) {
+    if (name == key.name) return key;
+  }
+  std::string known;
+  for (const Key& key : Keys()) known += std::string(known.empty() ? "" : ", ") + key.name;
+  throw std::invalid_argument("unknown tracker key '" + std::string(name) + "' (known: " + known +
+                              ")");
+}
+
+std::string Format(double value) {
+  std::ostringstream out;
+  out.precision(17);
+  out << value;
+  return out.str();
+}
+
+std::string RangeText(const Key& key) {
+  if (key.type == KeyType::kBoolean) return "true|false";
+  if (key.seed) return "[0, 2^64)";
+  return "[" + Format(key.lower) + ", " + Format(key.upper) + "]";
+}
+
+[[noreturn]] void Refuse(const Key& key, const std::string& value, const std::string& problem) {
+  throw std::invalid_argument("tracker key '" + std::string(key.name) + "': value " + value + " " +
+                              problem);
+}
+
+void CheckRange(const Key& key, double value) {
+  if (!(value >= key.lower && value <= key.upper)) {
+    Refuse(key, Format(value), "is outside " + RangeText(key));
+  }
+}
+
+bool IsPowerOfTwo(int n) { return n > 0 && (n & (n - 1)) == 0; }
+
+}  // namespace
+
+void ValidateTrackerConfig(const TrackerConfig& config) {
+  TrackerConfig copy = config;  // the key table reads through mutable pointers
+  for (const Key& key : Keys()) {
+    if (key.real) CheckRange(key, *key.real(copy));
+    if (key.integer) CheckRange(key, *key.integer(copy));
+  }
+  const auto fail = [](const std::string& message) {
+    throw std::invalid_argument("tracker config: " + message);
+  };
+  if (!(config.depth.near_mm < config.depth.far_mm)) fail("near_mm must be below far_mm");
+  const int median = config.depth.median_kernel;
+  if (median != 1 && median != 3 && median != 5) fail("median_kernel must be 1, 3 or 5");
+  if (!IsPowerOfTwo(config.depth.max_quad_size) || !IsPowerOfTwo(config.depth.min_quad_size) ||
+      config.depth.min_quad_size > config.depth.max_quad_size) {
+    fail("max_quad_size and min_quad_size must be powers of two with min <= max");
+  }
+  if (!(config.hand_fit.min_scale < config.hand_fit.max_scale)) {
+    fail("fit_min_scale must be below fit_max_scale");
+  }
+}
+
+void SetTrackerKey(TrackerConfig* config, std::string_view name, std::string_view text) {
+  const Key& key = FindKey(name);
+  const std::string value(text);
+  if (key.type == KeyType::kBoolean) {
+    if (value == "true" || value == "1") {
+      *key.boolean(*config) = true;
+    } else if (value == "false" || value == "0") {
+      *key.boolean(*config) = false;
+    } else {
+      Refuse(key, "'" + value + "'", "is not true or false");
+    }
+    return;
+  }
+  if (key.seed) {
+    std::uint64_t seed = 0;
+    const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), seed);
+    if (value.empty() || error != std::errc() || end != value.data() + value.size()) {
+      Refuse(key, "'" + value + "'", "is not an integer in " + RangeText(key));
+    }
+    *key.seed(*config) = seed;
+    return;
+  }
+  if (key.type == KeyType::kInteger) {
+    long long parsed = 0;
+    const auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), parsed);
+    if (value.empty() || error != std::errc() || end != value.data() + value.size()) {
+      Refuse(key, "'" + value + "'", "is not an integer");
+    }
+    CheckRange(key, static_cast<double>(parsed));
+    *key.integer(*config) = static_cast<int>(parsed);
+    return;
+  }
+  char* end = nullptr;
+  const double parsed = std::strtod(value.c_str(), &end);
+  if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(parsed)) {
+    Refuse(key, "'" + value + "'", "is not a finite number");
+  }
+  CheckRange(key, parsed);
+  *key.real(*config) = parsed;
+}
+
+TrackerConfig TrackerConfigFromMap(const std::map<std::string, std::string>& values,
+                                   const TrackerConfig& base) {
+  TrackerConfig config = base;
+  for (const auto& [key, value] : values) SetTrackerKey(&config, key, value);
+  ValidateTrackerConfig(config);
+  return config;
+}
+
+std::pair<std::string, std::string> SplitKeyValue(std::string_view text) {
+  const size_t equals = text.find('=');
+  if (equals == std::string_view::npos || equals == 0) {
+    throw std::invalid_argument("tracker setting '" + std::string(text) +
+                                "' is not of the form KEY=VALUE");
+  }
+  return {std::string(text.substr(0, equals)), std::string(text.substr(equals + 1))};
+}
+
+std::map<std::string, std::string> TrackerConfigValues(const TrackerConfig& config) {
+  TrackerConfig copy = config;
+  std::map<std::string, std::string> values;
+  for (const Key& key : Keys()) {
+    if (key.real) values[key.name] = Format(*key.real(copy));
+    if (key.integer) values[key.name] = std::to_string(*key.integer(copy));
+    if (key.boolean) values[key.name] = *key.boolean(copy) ? "true" : "false";
+    if (key.seed) values[key.name] = std::to_string(*key.seed(copy));
+  }
+  return values;
+}
+
+std::string TrackerKeysHelp() {
+  std::string help;
+  for (const Key& key : Keys()) {
+    const char* type = key.type == KeyType::kReal      ? "real"
+                       : key.type == KeyType::kInteger ? "integer"
+                                                       : "boolean";
+    help += std::string("  ") + key.name + " (" + type + " " + RangeText(key) +
+            "): " + key.meaning + "\n";
+  }
+  return help;
+}
+
+}  // namespace handloop::tracker

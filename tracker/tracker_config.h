@@ -1,0 +1,90 @@
+// Everything the Tracker (tracker/tracker.h) can be told, from code or from key=value
+// pairs (the CLI's --tracker KEY=VALUE and the scenarios' tracker overrides). Every
+// key has a type and a range; unknown keys and values out of range are refused with
+// a message that names the key.
+#ifndef HANDLOOP_TRACKER_TRACKER_CONFIG_H_
+#define HANDLOOP_TRACKER_TRACKER_CONFIG_H_
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "tracker/depth_gaussians.h"
+#include "tracker/energy.h"
+#include "tracker/optimizer.h"
+
+namespace handloop::tracker {
+
+struct ParticleConfig {
+  // Particles per frame (paper section 5): P_i = Theta^{t-1} + alpha_i (Theta^{t-1} -
+  // Theta^{t-2}) per DOF. Particle 0 uses alpha = alpha_mean for every DOF; the others
+  // draw alpha_ij from N(alpha_mean, alpha_sigma^2), a pure function of (seed, frame,
+  // particle, DOF).
+  int count = 2;
+  double alpha_mean = 1.0;
+  double alpha_sigma = 0.5;
+  std::uint64_t seed = 1;
+};
+
+struct InitializationConfig {
+  int min_blob_pixels = 150;  // the nearest blob must have this many valid pixels
+  int iterations = 20;        // optimizer iterations per trial orientation
+  int final_iterations = 30;  // then, on the best trial
+  // Loss: no blob, or the final energy below lost_energy for lost_frames frames in a
+  // row. While lost, each frame with a blob is re-initialized and accepted when its
+  // energy reaches reinitialize_energy.
+  double lost_energy = 0.25;
+  int lost_frames = 3;
+  double reinitialize_energy = 0.35;
+};
+
+struct HandFitConfig {
+  // Per-user hand model (paper section 6): after fit_frames frames of tracking, a
+  // greedy search over length, width and sigma scale, each over `steps` values evenly
+  // in [min_scale, max_scale], maximizing equation 2 summed over those frames.
+  bool enabled = false;
+  int frames = 5;
+  double min_scale = 0.8;
+  double max_scale = 1.2;
+  int steps = 9;
+  int rounds = 2;           // passes over the three scales
+  int pose_iterations = 5;  // optimizer iterations per frame and candidate
+};
+
+struct TrackerConfig {
+  DepthGaussiansConfig depth;
+  EnergyWeights weights;
+  double exponent_cutoff = 12.0;  // see SimilarityTerm
+  OptimizerConfig optimizer;      // iterations = per particle and frame
+  ParticleConfig particles;
+  InitializationConfig initialization;
+  HandFitConfig hand_fit;
+  int threads = 1;  // particles optimized in parallel; results do not depend on it
+};
+
+// Throws std::invalid_argument naming the first key whose value is out of range (NaN
+// included) or inconsistent with another (near_mm < far_mm, quad sizes).
+void ValidateTrackerConfig(const TrackerConfig& config);
+
+// Sets one key from text. Throws std::invalid_argument for an unknown key (listing
+// the known ones), a value that does not parse as the key's type, or one out of range.
+void SetTrackerKey(TrackerConfig* config, std::string_view key, std::string_view value);
+
+// Applies every pair of `values` to a copy of base, then validates the result.
+TrackerConfig TrackerConfigFromMap(const std::map<std::string, std::string>& values,
+                                   const TrackerConfig& base = TrackerConfig());
+
+// Parses "KEY=VALUE"; throws std::invalid_argument without '='.
+std::pair<std::string, std::string> SplitKeyValue(std::string_view text);
+
+// Every key with its current value in config as text, by key name.
+std::map<std::string, std::string> TrackerConfigValues(const TrackerConfig& config);
+
+// One line per key: name, type, range, meaning (for --help).
+std::string TrackerKeysHelp();
+
+}  // namespace handloop::tracker
+
+#endif  // HANDLOOP_TRACKER_TRACKER_CONFIG_H_
