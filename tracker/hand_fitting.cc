@@ -1,10 +1,37 @@
 #include "tracker/hand_fitting.h"
 
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 
+#include "tracker/gaussian_overlap.h"
+
 namespace handloop::tracker {
 namespace {
+
+// E(C_p, C_p): the projected model's 2D self-similarity (equation 3, every ordered
+// pair, each Gaussian with itself), projected as E_sim projects.
+double ProjectedSelfSimilarity(const HandModel& model, const CameraIntrinsics& intrinsics,
+                               const Pose& pose) {
+  const std::vector<PosedGaussian> posed =
+      PoseGaussians(model, ForwardKinematics(model.skeleton, pose));
+  const double focal = std::sqrt(intrinsics.fx * intrinsics.fy);
+  std::vector<Eigen::Vector3d> projected;  // u, v, sigma^2
+  for (const PosedGaussian& g : posed) {
+    const double z = g.center.z();
+    if (!(z > g.sigma)) continue;
+    const double sigma = g.sigma * focal / z;
+    projected.emplace_back(intrinsics.fx * g.center.x() / z, intrinsics.fy * g.center.y() / z,
+                           sigma * sigma);
+  }
+  double sum = 0.0;
+  for (const Eigen::Vector3d& a : projected) {
+    for (const Eigen::Vector3d& b : projected) {
+      sum += Overlap2d(a.z(), b.z(), (a.head<2>() - b.head<2>()).squaredNorm());
+    }
+  }
+  return sum;
+}
 
 struct Score {
   double energy = 0.0;
@@ -33,7 +60,12 @@ HandFitResult FitHandScales(const HandModel& base, const CameraIntrinsics& intri
     for (const HandFitFrame& frame : frames) {
       energy.SetImage(frame.image);
       const OptimizerResult optimized = MaximizeEnergy(energy, frame.pose, pose_optimizer);
-      s.energy += optimized.energy;
+      EnergyParts parts;
+      energy.Evaluate(optimized.pose, nullptr, &parts);
+      const double image_self = energy.similarity().normalization();
+      const double cross = parts.similarity * image_self;
+      const double model_self = ProjectedSelfSimilarity(model, intrinsics, optimized.pose);
+      s.energy += 2.0 * cross / (image_self + model_self) - (parts.similarity - parts.total);
       s.poses.push_back(optimized.pose);
     }
     ++result.candidates;

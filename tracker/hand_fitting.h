@@ -14,12 +14,6 @@
 
 namespace handloop::tracker {
 
-struct HandScales {
-  double length = 1.0;
-  double width = 1.0;
-  double sigma = 1.0;
-};
-
 // One frame the fit scores: its Gaussians and the pose tracked on it.
 struct HandFitFrame {
   std::vector<ImageGaussian> image;
@@ -38,9 +32,14 @@ struct HandFitResult {
 // Greedy coordinate search: config.rounds passes over (length, width, sigma); each
 // scale in turn tries config.steps values evenly spaced in [min_scale, max_scale]
 // with the other two fixed, and keeps the best (the current value on ties). A
-// candidate's score is the energy summed over frames after config.pose_iterations
-// optimizer iterations from each frame's pose (the pose moves with the model).
-// Deterministic. Throws std::invalid_argument for no frames or a config out of range.
+// candidate's score sums over frames, after config.pose_iterations optimizer
+// iterations from each frame's pose (the pose moves with the model), equation 2 with
+// one change: E_sim's normalization E(C_I, C_I) becomes the symmetric
+// (E(C_I, C_I) + E(C_p, C_p)) / 2 (a Dice-like score). Plain equation 2 rewards model
+// mass wherever it overlaps data and charges nothing for mass outside it, so it picks
+// the smallest skeleton with the largest Gaussians (measured: length 0.8, sigma 1.2 at
+// the range's ends for both a small and a large hand). Deterministic. Throws
+// std::invalid_argument for no frames or a config out of range.
 HandFitResult FitHandScales(const HandModel& base, const CameraIntrinsics& intrinsics,
                             const std::vector<HandFitFrame>& frames, const HandFitConfig& config,
                             const EnergyWeights& weights, double exponent_cutoff,

@@ -43,6 +43,13 @@ HandModel DefaultHandModel(Side side = Side::kRight);
 HandModel ScaledHandModel(const HandModel& model, double length_scale, double width_scale,
                           double sigma_scale);
 
+// The three scales of a per-user model (paper section 6).
+struct HandScales {
+  double length = 1.0;
+  double width = 1.0;
+  double sigma = 1.0;
+};
+
 // A posed model Gaussian: centre in the camera frame.
 struct PosedGaussian {
   Eigen::Vector3d center;

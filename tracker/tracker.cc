@@ -66,7 +66,12 @@ struct Tracker::State {
   std::vector<HandFitFrame> fit_frames;
 
   State(const CameraIntrinsics& k, const TrackerConfig& c)
-      : intrinsics(k), config(c), model(DefaultHandModel()), builder(c.depth) {
+      : intrinsics(k),
+        config(c),
+        model(ScaledHandModel(DefaultHandModel(), c.hand_scales.length, c.hand_scales.width,
+                              c.hand_scales.sigma)),
+        scales(c.hand_scales),
+        builder(c.depth) {
     MakeEnergies();
   }
 

@@ -44,6 +44,12 @@ const std::vector<Key>& Keys() {
   static const std::vector<Key> keys = [] {
     std::vector<Key> k;
     using C = TrackerConfig;
+    k.push_back(Real("hand_length_scale", 0.3, 3, "hand model length scale before any fit",
+                     [](C& c) { return &c.hand_scales.length; }));
+    k.push_back(Real("hand_width_scale", 0.3, 3, "hand model width scale before any fit",
+                     [](C& c) { return &c.hand_scales.width; }));
+    k.push_back(Real("hand_sigma_scale", 0.3, 3, "hand model Gaussian sigma scale before any fit",
+                     [](C& c) { return &c.hand_scales.sigma; }));
     k.push_back(Real("near_mm", 1, 32000, "working volume near limit",
                      [](C& c) { return &c.depth.near_mm; }));
     k.push_back(

@@ -54,6 +54,7 @@ struct HandFitConfig {
 };
 
 struct TrackerConfig {
+  HandScales hand_scales;  // of the default model, before any fit (e.g. a known user)
   DepthGaussiansConfig depth;
   EnergyWeights weights;
   double exponent_cutoff = 12.0;  // see SimilarityTerm
