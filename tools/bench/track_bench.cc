@@ -1,0 +1,71 @@
+// The whole tracker per frame (Tracker::Track), depth-only, one thread.
+//
+// Stable names:
+//   BM_TrackDepthOnly/1particle, /2particles: 10 optimizer iterations per particle
+//     (the default config otherwise), tracking the 32-frame open-to-fist PoseCycle
+//     rendered once through the `senz3d` profile, frame after frame in a loop; the
+//     tracker is initialized on the cycle's first frame before timing. Counters: `fps`
+//     (frames per second), `pairs` (Gaussian pairs per frame), `quads` (image
+//     Gaussians per frame), `lost` (share of frames lost; 0 expected).
+#include <benchmark/benchmark.h>
+
+#include "sim/simulated_camera.h"
+#include "tools/bench/bench_scenes.h"
+#include "tracker/tracker.h"
+
+namespace handloop::sim {
+namespace {
+
+const std::vector<cv::Mat>& CycleFrames() {
+  static const std::vector<cv::Mat> frames = [] {
+    SimulatedCamera camera(DefaultRig(), CameraIntrinsics(), LoadSensorProfile("senz3d").parameters,
+                           /*seed=*/1);
+    std::vector<cv::Mat> depth;
+    int index = 0;
+    for (const SceneState& scene : PoseCycle()) {
+      CapturedFrame frame;
+      camera.Capture(scene, index, index / 60.0, &frame);
+      depth.push_back(frame.sensor.depth.clone());
+      ++index;
+    }
+    return depth;
+  }();
+  return frames;
+}
+
+void TrackDepthOnly(benchmark::State& state, int particles) {
+  const std::vector<cv::Mat>& frames = CycleFrames();
+  tracker::TrackerConfig config;
+  config.particles.count = particles;
+  config.optimizer.iterations = 10;
+  config.threads = 1;
+  tracker::Tracker tracker(tracker::CameraIntrinsics(), config);
+  tracker.Track(frames[0], 0.0);
+  size_t frame = 1;
+  std::int64_t pairs = 0, quads = 0, lost = 0, tracked = 0;
+  for (auto _ : state) {
+    const tracker::TrackResult result = tracker.Track(frames[frame], frame / 60.0);
+    benchmark::DoNotOptimize(result.pose.data());
+    pairs += result.counters.gaussian_pairs;
+    quads += result.counters.quads;
+    lost += result.status == tracker::TrackingStatus::kLost;
+    ++tracked;
+    frame = (frame + 1) % frames.size();
+  }
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(tracked), benchmark::Counter::kIsRate);
+  state.counters["pairs"] = static_cast<double>(pairs) / static_cast<double>(tracked);
+  state.counters["quads"] = static_cast<double>(quads) / static_cast<double>(tracked);
+  state.counters["lost"] = static_cast<double>(lost) / static_cast<double>(tracked);
+}
+
+const bool kRegistered = [] {
+  benchmark::RegisterBenchmark("BM_TrackDepthOnly/1particle", TrackDepthOnly, 1)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_TrackDepthOnly/2particles", TrackDepthOnly, 2)
+      ->Unit(benchmark::kMicrosecond);
+  return true;
+}();
+
+}  // namespace
+}  // namespace handloop::sim
