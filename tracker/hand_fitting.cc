@@ -33,12 +33,33 @@ double ProjectedSelfSimilarity(const HandModel& model, const CameraIntrinsics& i
   return sum;
 }
 
-struct Score {
-  double energy = 0.0;
-  std::vector<Pose> poses;
-};
-
 }  // namespace
+
+HandFitScore ScoreHandScales(const HandModel& base, const HandScales& scales,
+                             const CameraIntrinsics& intrinsics,
+                             const std::vector<HandFitFrame>& frames, const HandFitConfig& config,
+                             const EnergyWeights& weights, double exponent_cutoff,
+                             const OptimizerConfig& optimizer) {
+  const HandModel model = ScaledHandModel(base, scales.length, scales.width, scales.sigma);
+  Energy energy(model, intrinsics, std::make_shared<DepthSimilarityFactor>(), weights,
+                exponent_cutoff);
+  OptimizerConfig pose_optimizer = optimizer;
+  pose_optimizer.iterations = config.pose_iterations;
+  HandFitScore score;
+  for (const HandFitFrame& frame : frames) {
+    energy.SetImage(frame.image);
+    const OptimizerResult optimized = MaximizeEnergy(energy, frame.pose, pose_optimizer);
+    EnergyParts parts;
+    energy.Evaluate(optimized.pose, nullptr, &parts);
+    const double image_self = energy.similarity().normalization();
+    const double cross = parts.similarity * image_self;
+    const double model_self = ProjectedSelfSimilarity(model, intrinsics, optimized.pose);
+    score.score += 2.0 * cross / (image_self + model_self) - (parts.similarity - parts.total);
+    score.poses.push_back(optimized.pose);
+  }
+  score.evaluations = energy.counters().evaluations;
+  return score;
+}
 
 HandFitResult FitHandScales(const HandModel& base, const CameraIntrinsics& intrinsics,
                             const std::vector<HandFitFrame>& frames, const HandFitConfig& config,
@@ -49,32 +70,17 @@ HandFitResult FitHandScales(const HandModel& base, const CameraIntrinsics& intri
       config.rounds < 1 || config.pose_iterations < 0) {
     throw std::invalid_argument("FitHandScales: config out of range");
   }
-  const auto factor = std::make_shared<DepthSimilarityFactor>();
-  OptimizerConfig pose_optimizer = optimizer;
-  pose_optimizer.iterations = config.pose_iterations;
   HandFitResult result;
   const auto score = [&](const HandScales& scales) {
-    const HandModel model = ScaledHandModel(base, scales.length, scales.width, scales.sigma);
-    Energy energy(model, intrinsics, factor, weights, exponent_cutoff);
-    Score s;
-    for (const HandFitFrame& frame : frames) {
-      energy.SetImage(frame.image);
-      const OptimizerResult optimized = MaximizeEnergy(energy, frame.pose, pose_optimizer);
-      EnergyParts parts;
-      energy.Evaluate(optimized.pose, nullptr, &parts);
-      const double image_self = energy.similarity().normalization();
-      const double cross = parts.similarity * image_self;
-      const double model_self = ProjectedSelfSimilarity(model, intrinsics, optimized.pose);
-      s.energy += 2.0 * cross / (image_self + model_self) - (parts.similarity - parts.total);
-      s.poses.push_back(optimized.pose);
-    }
+    HandFitScore s = ScoreHandScales(base, scales, intrinsics, frames, config, weights,
+                                     exponent_cutoff, optimizer);
     ++result.candidates;
-    result.evaluations += energy.counters().evaluations;
+    result.evaluations += s.evaluations;
     return s;
   };
 
   HandScales best;
-  Score best_score = score(best);
+  HandFitScore best_score = score(best);
   for (int round = 0; round < config.rounds; ++round) {
     for (double HandScales::*scale :
          {&HandScales::length, &HandScales::width, &HandScales::sigma}) {
@@ -83,8 +89,8 @@ HandFitResult FitHandScales(const HandModel& base, const CameraIntrinsics& intri
         candidate.*scale =
             config.min_scale + (config.max_scale - config.min_scale) * step / (config.steps - 1);
         if (candidate.*scale == best.*scale) continue;
-        Score candidate_score = score(candidate);
-        if (candidate_score.energy > best_score.energy) {
+        HandFitScore candidate_score = score(candidate);
+        if (candidate_score.score > best_score.score) {
           best = candidate;
           best_score = std::move(candidate_score);
         }
@@ -93,7 +99,7 @@ HandFitResult FitHandScales(const HandModel& base, const CameraIntrinsics& intri
   }
   result.scales = best;
   result.model = ScaledHandModel(base, best.length, best.width, best.sigma);
-  result.energy = best_score.energy;
+  result.energy = best_score.score;
   result.poses = std::move(best_score.poses);
   return result;
 }

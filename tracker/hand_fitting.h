@@ -29,6 +29,19 @@ struct HandFitResult {
   std::int64_t evaluations = 0;  // energy evaluations
 };
 
+struct HandFitScore {
+  double score = 0.0;
+  std::vector<Pose> poses;  // each frame's re-optimized pose
+  std::int64_t evaluations = 0;
+};
+
+// The score of one scale triple (see FitHandScales).
+HandFitScore ScoreHandScales(const HandModel& base, const HandScales& scales,
+                             const CameraIntrinsics& intrinsics,
+                             const std::vector<HandFitFrame>& frames, const HandFitConfig& config,
+                             const EnergyWeights& weights, double exponent_cutoff,
+                             const OptimizerConfig& optimizer);
+
 // Greedy coordinate search: config.rounds passes over (length, width, sigma); each
 // scale in turn tries config.steps values evenly spaced in [min_scale, max_scale]
 // with the other two fixed, and keeps the best (the current value on ties). A
