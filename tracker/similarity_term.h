@@ -17,6 +17,9 @@
 #include "tracker/energy_term.h"
 
 namespace handloop::tracker {
+namespace internal {
+class GaussianGrid;
+}  // namespace internal
 
 // How much a model/image Gaussian pair counts, from their depths (and labels).
 class SimilarityFactor {
@@ -29,6 +32,22 @@ class SimilarityFactor {
                         double* d_factor_d_depth) const = 0;
   // The factor is zero when |model_depth - image.depth| >= this (for culling).
   virtual double DepthSupport(const PosedGaussian& model) const = 0;
+
+  // A closed form the pair loop can evaluate itself, vectorized, instead of calling
+  // Factor per pair:
+  //   factor = max(0, 1 - |model_depth - image.depth| / support)
+  //            * (match_labels ? [model.label == image.label] : 1),
+  // with derivative -sign(model_depth - image.depth) / support where it is non-zero
+  // (0 at equal depths), and support == DepthSupport(model).
+  struct LinearDepthForm {
+    double support = 0.0;
+    bool match_labels = false;
+  };
+  // True, with *form set, when Factor is exactly that form for `model`. The default
+  // says no: SimilarityTerm then calls Factor for every pair within DepthSupport.
+  virtual bool GetLinearDepthForm(const PosedGaussian& /*model*/, LinearDepthForm* /*form*/) const {
+    return false;
+  }
 };
 
 // Equation 6: 1 - |d_p - d_q| / (2 sigma_h), zero beyond 2 sigma_h.
@@ -37,6 +56,11 @@ class DepthSimilarityFactor : public SimilarityFactor {
   double Factor(const PosedGaussian& model, double model_depth, const ImageGaussian& image,
                 double* d_factor_d_depth) const override;
   double DepthSupport(const PosedGaussian& model) const override { return 2.0 * model.sigma; }
+  bool GetLinearDepthForm(const PosedGaussian& model, LinearDepthForm* form) const override {
+    form->support = DepthSupport(model);
+    form->match_labels = false;
+    return true;
+  }
 };
 
 class SimilarityTerm : public EnergyTerm {
@@ -47,8 +71,9 @@ class SimilarityTerm : public EnergyTerm {
   SimilarityTerm(const CameraIntrinsics& intrinsics, std::shared_ptr<const SimilarityFactor> factor,
                  double exponent_cutoff = 12.0);
 
-  // The frame's Gaussians; computes the normalization E(C_I, C_I) (all pairs,
-  // including each Gaussian with itself, under the same cutoff).
+  // The frame's Gaussians; builds the index over them and computes the normalization
+  // E(C_I, C_I) (all pairs, including each Gaussian with itself, under the same
+  // cutoff). Once per frame: O(N) in the Gaussians times those within reach of each.
   void SetImage(std::vector<ImageGaussian> image);
   const std::vector<ImageGaussian>& image() const { return image_; }
   double normalization() const { return normalization_; }
@@ -62,8 +87,10 @@ class SimilarityTerm : public EnergyTerm {
   double focal_;
   std::shared_ptr<const SimilarityFactor> factor_;
   double exponent_cutoff_;
-  std::vector<ImageGaussian> image_;  // sorted by centre x, for culling
-  double max_image_sigma_squared_ = 0.0;
+  std::vector<ImageGaussian> image_;  // sorted by centre x (stable)
+  // The index the pair loops query (tracker/internal/gaussian_grid.h); immutable and
+  // shared by copies of the term, replaced by SetImage.
+  std::shared_ptr<const internal::GaussianGrid> grid_;
   double normalization_ = 0.0;
 };
 

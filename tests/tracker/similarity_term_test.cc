@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdint>
 #include <memory>
 #include <random>
+#include <utility>
+#include <vector>
 
 #include "tests/tracker/energy_test_scenes.h"
 #include "tracker/energy.h"
@@ -88,6 +92,117 @@ TEST(SimilarityTermTest, AlignedPoseMaximizesTheFullEnergy) {
     for (int i = 0; i < 200; ++i) {
       EXPECT_LT(energy.Evaluate(Perturbed(truth, i, false, random), nullptr), aligned) << i;
     }
+  }
+}
+
+// The depth factor through Factor only: SimilarityTerm's per-pair virtual path.
+class GenericDepthFactor : public SimilarityFactor {
+ public:
+  double Factor(const PosedGaussian& model, double model_depth, const ImageGaussian& image,
+                double* d_factor_d_depth) const override {
+    return depth_.Factor(model, model_depth, image, d_factor_d_depth);
+  }
+  double DepthSupport(const PosedGaussian& model) const override {
+    return depth_.DepthSupport(model);
+  }
+
+ private:
+  DepthSimilarityFactor depth_;
+};
+
+// Issue 6's label factor (0 for different labels, else 1 - |d_p - d_q| / 400 mm),
+// through Factor only or also as a LinearDepthForm.
+class LabelFactor : public SimilarityFactor {
+ public:
+  explicit LabelFactor(bool linear_form) : linear_form_(linear_form) {}
+  double Factor(const PosedGaussian& model, double model_depth, const ImageGaussian& image,
+                double* d_factor_d_depth) const override {
+    const double difference = model_depth - image.depth;
+    *d_factor_d_depth = 0.0;
+    if (model.label != image.label || std::abs(difference) >= kSupport) return 0.0;
+    if (difference != 0.0) *d_factor_d_depth = difference > 0.0 ? -1.0 / kSupport : 1.0 / kSupport;
+    return 1.0 - std::abs(difference) / kSupport;
+  }
+  double DepthSupport(const PosedGaussian&) const override { return kSupport; }
+  bool GetLinearDepthForm(const PosedGaussian&, LinearDepthForm* form) const override {
+    form->support = kSupport;
+    form->match_labels = true;
+    return linear_form_;
+  }
+
+ private:
+  static constexpr double kSupport = 400.0;
+  bool linear_form_;
+};
+
+struct Evaluation {
+  double value = 0.0;
+  PoseGradient gradient = PoseGradient::Zero();
+  std::int64_t pairs = 0;
+};
+
+Evaluation EvaluateWithCounters(const SimilarityTerm& term, const HandModel& model,
+                                const Pose& pose) {
+  const PosedSkeleton posed = ForwardKinematics(model.skeleton, pose);
+  const std::vector<PosedGaussian> gaussians = PoseGaussians(model, posed);
+  EnergyState state;
+  state.pose = &pose;
+  state.model = &model;
+  state.posed = &posed;
+  state.gaussians = &gaussians;
+  Evaluation result;
+  EnergyCounters counters;
+  result.value = term.Evaluate(state, &result.gradient, &counters);
+  result.pairs = counters.gaussian_pairs;
+  return result;
+}
+
+// The vectorized loop of a LinearDepthForm and the per-pair virtual calls agree: the
+// same pairs, values and gradients to rounding.
+TEST(SimilarityTermTest, LinearDepthFormMatchesPerPairFactorCalls) {
+  const CameraIntrinsics intrinsics;
+  const HandModel model = DefaultHandModel();
+  std::vector<ImageGaussian> image = ProjectedModel(model, BasePose(), intrinsics);
+  for (size_t i = 0; i < image.size(); ++i) image[i].label = model.gaussians[i].label;
+  const std::vector<
+      std::pair<std::shared_ptr<const SimilarityFactor>, std::shared_ptr<const SimilarityFactor>>>
+      factors = {
+          {std::make_shared<DepthSimilarityFactor>(), std::make_shared<GenericDepthFactor>()},
+          {std::make_shared<LabelFactor>(true), std::make_shared<LabelFactor>(false)}};
+  for (const auto& [linear, generic] : factors) {
+    SimilarityTerm fast(intrinsics, linear), slow(intrinsics, generic);
+    fast.SetImage(image);
+    slow.SetImage(image);
+    std::mt19937_64 random(19);
+    for (int i = 0; i < 20; ++i) {
+      const Pose pose = testing::RandomPose(random);
+      const Evaluation a = EvaluateWithCounters(fast, model, pose);
+      const Evaluation b = EvaluateWithCounters(slow, model, pose);
+      EXPECT_EQ(a.pairs, b.pairs) << i;
+      EXPECT_NEAR(a.value, b.value, 1e-12 * std::abs(b.value)) << i;
+      const double scale = b.gradient.cwiseAbs().maxCoeff();
+      EXPECT_LE((a.gradient - b.gradient).cwiseAbs().maxCoeff(), 1e-10 * scale) << i;
+    }
+  }
+}
+
+// Same input, same bits: the sums run in a fixed order.
+TEST(SimilarityTermTest, EvaluationIsBitwiseRepeatable) {
+  const CameraIntrinsics intrinsics;
+  const HandModel model = DefaultHandModel();
+  SimilarityTerm term(intrinsics, std::make_shared<DepthSimilarityFactor>());
+  term.SetImage(ProjectedModel(model, BasePose(), intrinsics));
+  SimilarityTerm copy = term;
+  copy.SetImage(ProjectedModel(model, BasePose(), intrinsics));
+  EXPECT_EQ(copy.normalization(), term.normalization());
+  std::mt19937_64 random(23);
+  for (int i = 0; i < 10; ++i) {
+    const Pose pose = testing::RandomPose(random);
+    const Evaluation a = EvaluateWithCounters(term, model, pose);
+    const Evaluation b = EvaluateWithCounters(copy, model, pose);
+    EXPECT_EQ(a.value, b.value);
+    EXPECT_EQ(a.pairs, b.pairs);
+    for (int dof = 0; dof < kNumDofs; ++dof) EXPECT_EQ(a.gradient[dof], b.gradient[dof]);
   }
 }
 

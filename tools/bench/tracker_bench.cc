@@ -14,6 +14,9 @@
 //     gradient on that frame's Gaussians, at the true pose; counter `pairs` (model /
 //     image Gaussian pairs evaluated, including the collision pairs).
 //   BM_EnergyValue: the same without the gradient.
+//   BM_SimilaritySetImage: SimilarityTerm::SetImage on that frame's Gaussians (the
+//     index over them and the normalization E(C_I, C_I), once per frame), including
+//     the copy of the Gaussians it takes; counter `gaussians`.
 #include <benchmark/benchmark.h>
 
 #include "sim/simulated_camera.h"
@@ -76,10 +79,25 @@ void EnergyEvaluation(benchmark::State& state, bool with_gradient) {
                             static_cast<double>(energy.counters().evaluations);
 }
 
+void SimilaritySetImage(benchmark::State& state) {
+  const std::vector<tracker::ImageGaussian> image =
+      tracker::ComputeDepthGaussians(HandBeforeWallFrame(), tracker::DepthGaussiansConfig())
+          .gaussians;
+  tracker::SimilarityTerm term(tracker::CameraIntrinsics(),
+                               std::make_shared<tracker::DepthSimilarityFactor>());
+  for (auto _ : state) {
+    term.SetImage(image);
+    benchmark::DoNotOptimize(term.normalization());
+  }
+  state.counters["gaussians"] = static_cast<double>(image.size());
+}
+
 const bool kRegistered = [] {
   benchmark::RegisterBenchmark("BM_EnergyGradient", EnergyEvaluation, true)
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_EnergyValue", EnergyEvaluation, false)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_SimilaritySetImage", SimilaritySetImage)
       ->Unit(benchmark::kMicrosecond);
   tracker::DepthGaussiansConfig no_median, min2;
   no_median.median_kernel = 1;
