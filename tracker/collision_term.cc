@@ -1,5 +1,8 @@
 #include "tracker/collision_term.h"
 
+#include <cmath>
+#include <stdexcept>
+
 #include "tracker/gaussian_overlap.h"
 
 namespace handloop::tracker {
@@ -9,12 +12,23 @@ bool Adjacent(int a, int b) { return a == b || JointParent(a) == b || JointParen
 
 }  // namespace
 
-CollisionTerm::CollisionTerm(const HandModel& model) {
+CollisionTerm::CollisionTerm(const HandModel& model, double sigma_scale, double contact)
+    : sigma_scale_squared_(sigma_scale * sigma_scale), contact_(contact) {
+  if (!(sigma_scale > 0.0) || !std::isfinite(sigma_scale) || !(contact >= 0.0) ||
+      !std::isfinite(contact)) {
+    throw std::invalid_argument("CollisionTerm: sigma_scale must be > 0 and contact >= 0");
+  }
   const std::vector<ModelGaussian>& gaussians = model.gaussians;
   for (size_t p = 0; p < gaussians.size(); ++p) {
     for (size_t q = p + 1; q < gaussians.size(); ++q) {
       if (!Adjacent(gaussians[p].joint, gaussians[q].joint)) {
         pairs_.emplace_back(static_cast<int>(p), static_cast<int>(q));
+        // The allowance is a constant of the pair (the sigmas do not change with the
+        // pose).
+        const double sa = sigma_scale_squared_ * gaussians[p].sigma * gaussians[p].sigma;
+        const double sb = sigma_scale_squared_ * gaussians[q].sigma * gaussians[q].sigma;
+        const double touch = contact_ * (gaussians[p].sigma + gaussians[q].sigma);
+        allowed_.push_back(contact_ > 0.0 ? Overlap3d(sa, sb, touch * touch) : 0.0);
       }
     }
   }
@@ -37,13 +51,16 @@ double CollisionTerm::Evaluate(const EnergyState& state, PoseGradient* gradient,
   std::vector<Eigen::Vector3d> d_centres;
   if (gradient) d_centres.assign(gaussians.size(), Eigen::Vector3d::Zero());
   double sum = 0.0;
-  for (const auto& [p, q] : pairs_) {
+  for (size_t pair = 0; pair < pairs_.size(); ++pair) {
+    const auto [p, q] = pairs_[pair];
     const PosedGaussian& a = gaussians[p];
     const PosedGaussian& b = gaussians[q];
-    const double sa = a.sigma * a.sigma, sb = b.sigma * b.sigma;
+    const double sa = sigma_scale_squared_ * a.sigma * a.sigma;
+    const double sb = sigma_scale_squared_ * b.sigma * b.sigma;
     const Eigen::Vector3d difference = a.center - b.center;
     const double overlap = Overlap3d(sa, sb, difference.squaredNorm());
-    sum += overlap;
+    if (overlap <= allowed_[pair] && contact_ > 0.0) continue;
+    sum += overlap - allowed_[pair];
     if (gradient) {
       const Eigen::Vector3d d_a = -overlap / (sa + sb) * difference;
       d_centres[p] += d_a;

@@ -18,7 +18,16 @@ namespace handloop::tracker {
 
 class CollisionTerm : public EnergyTerm {
  public:
-  explicit CollisionTerm(const HandModel& model);
+  // sigma_scale: the Gaussians' sigmas in the overlaps, as a multiple of the model's.
+  // contact: when positive, a pair counts only its overlap in excess of the overlap the
+  // two spheres have at centre distance contact (r_p + r_q) (r the model sigmas, the
+  // spheres' radii): max(0, D_pq - D_pq(contact (r_p + r_q))). Spheres touching
+  // (contact 1), or pressed into each other by up to 1 - contact of their radii, cost
+  // nothing: skin touches skin in a fist (tips on the palm, the thumb over the middle
+  // phalanges, fingers side by side), and a Gaussian's tails overlap well before its
+  // sphere touches. 0: the paper's plain overlap. Not in the paper. Throws
+  // std::invalid_argument unless sigma_scale > 0 and contact >= 0.
+  explicit CollisionTerm(const HandModel& model, double sigma_scale = 1.0, double contact = 0.0);
 
   double Evaluate(const EnergyState& state, PoseGradient* gradient,
                   EnergyCounters* counters) const override;
@@ -29,6 +38,9 @@ class CollisionTerm : public EnergyTerm {
  private:
   std::vector<std::pair<int, int>> pairs_;  // Gaussian indices p < q that may collide
   double normalization_ = 1.0;
+  double sigma_scale_squared_ = 1.0;
+  double contact_ = 0.0;
+  std::vector<double> allowed_;  // per pair: D_pq at contact (0 without contact)
 };
 
 }  // namespace handloop::tracker

@@ -4,11 +4,29 @@ namespace handloop::tracker {
 
 Energy::Energy(const HandModel& model, const CameraIntrinsics& intrinsics,
                std::shared_ptr<const SimilarityFactor> factor, const EnergyWeights& weights,
-               double exponent_cutoff)
+               double exponent_cutoff, const EnergyOptions& options)
     : model_(model),
       weights_(weights),
-      similarity_(intrinsics, std::move(factor), exponent_cutoff),
-      collision_(model) {}
+      similarity_(intrinsics, std::move(factor), exponent_cutoff, options.exclusivity,
+                  options.surface_depth_scale),
+      collision_(model, options.collision_sigma_scale, options.collision_contact),
+      coupling_(options.coupling_ratio),
+      abduction_flexion_(options.abduction_reduction) {}
+
+EnergySettings PaperEnergy() { return EnergySettings(); }
+
+EnergySettings AnatomicalEnergy() {
+  EnergySettings settings;
+  settings.weights.collision = 3.0;
+  settings.weights.coupling = 0.3;
+  settings.weights.abduction_flexion = 0.3;
+  settings.options.exclusivity.cap_scale = 0.5;
+  settings.options.exclusivity.sharpness = 4.0;
+  settings.options.collision_contact = 1.0;
+  settings.options.collision_sigma_scale = 1.0;
+  settings.options.surface_depth_scale = 1.0;
+  return settings;
+}
 
 double Energy::Evaluate(const Pose& pose, PoseGradient* gradient, EnergyParts* parts) {
   const PosedSkeleton posed = ForwardKinematics(model_.skeleton, pose);
@@ -36,8 +54,12 @@ double Energy::Evaluate(const Pose& pose, PoseGradient* gradient, EnergyParts* p
   values.collision = evaluate(collision_, -weights_.collision);
   values.limits = evaluate(limits_, -weights_.limits);
   values.smoothness = evaluate(smoothness_, -weights_.smoothness);
+  values.coupling = evaluate(coupling_, -weights_.coupling);
+  values.abduction_flexion = evaluate(abduction_flexion_, -weights_.abduction_flexion);
   values.total = values.similarity - weights_.collision * values.collision -
-                 weights_.limits * values.limits - weights_.smoothness * values.smoothness;
+                 weights_.limits * values.limits - weights_.smoothness * values.smoothness -
+                 weights_.coupling * values.coupling -
+                 weights_.abduction_flexion * values.abduction_flexion;
   if (parts) *parts = values;
   return values.total;
 }

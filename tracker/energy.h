@@ -1,14 +1,19 @@
 // The tracker's energy (paper equation 2), maximized:
-//   E = E_sim - w_c E_col - w_l E_lim - w_s E_smo,
-// with the paper's weights as defaults (w_c 1.0, w_l 0.2, w_s 1.0).
+//   E = E_sim - w_c E_col - w_l E_lim - w_s E_smo - w_cpl E_cpl - w_abf E_abf,
+// with the paper's weights as defaults (w_c 1.0, w_l 0.2, w_s 1.0) and the two
+// anatomical priors, not in the paper, off (w_cpl = w_abf = 0). EnergyOptions holds the
+// terms' other parameters, all the paper's by default; PaperEnergy() and
+// AnatomicalEnergy() are the two measured settings (tracker/README.md, "Convergence").
 #ifndef HANDLOOP_TRACKER_ENERGY_H_
 #define HANDLOOP_TRACKER_ENERGY_H_
 
 #include <memory>
 #include <vector>
 
+#include "tracker/abduction_flexion_term.h"
 #include "tracker/camera.h"
 #include "tracker/collision_term.h"
+#include "tracker/joint_coupling_term.h"
 #include "tracker/joint_limit_term.h"
 #include "tracker/similarity_term.h"
 #include "tracker/smoothness_term.h"
@@ -19,23 +24,50 @@ struct EnergyWeights {
   double collision = 1.0;
   double limits = 0.2;
   double smoothness = 1.0;
+  double coupling = 0.0;           // E_cpl, DIP flexion following PIP flexion
+  double abduction_flexion = 0.0;  // E_abf, the MCP abduction limit in flexion
 };
+
+// The terms' parameters other than weights; the defaults are the paper's energy.
+struct EnergyOptions {
+  ExclusivityConfig exclusivity;       // E_sim's soft exclusivity (off: cap_scale 0)
+  double surface_depth_scale = 1.0;    // k in E_sim's d_p = z - k sigma_h
+  double collision_sigma_scale = 1.0;  // E_col's sigmas, times the model's
+  double collision_contact = 0.0;      // E_col counts overlap beyond contact (0: all)
+  double coupling_ratio = 2.0 / 3.0;   // E_cpl's DIP / PIP ratio
+  double abduction_reduction = 0.8;    // E_abf's share c of the limit full flexion takes
+};
+
+struct EnergySettings {
+  EnergyWeights weights;
+  EnergyOptions options;
+};
+
+// The paper's energy: the defaults.
+EnergySettings PaperEnergy();
+// The best measured on the simulator's named poses (tests/tracker/convergence_test.cc:
+// 11 of 12 converge against 4, the sweep 85 / 96 runs against 53): w_c 3, w_cpl 0.3,
+// w_abf 0.3, exclusivity cap 0.5 (sharpness 4), collisions beyond contact 1.0, the
+// other options the paper's.
+EnergySettings AnatomicalEnergy();
 
 struct EnergyParts {
   double similarity = 0.0;
   double collision = 0.0;
   double limits = 0.0;
   double smoothness = 0.0;
+  double coupling = 0.0;
+  double abduction_flexion = 0.0;
   double total = 0.0;
 };
 
 class Energy {
  public:
   // Keeps a copy of the model. factor: the similarity factor of E_sim (depth-only:
-  // DepthSimilarityFactor).
+  // DepthSimilarityFactor). Throws std::invalid_argument for options out of range.
   Energy(const HandModel& model, const CameraIntrinsics& intrinsics,
          std::shared_ptr<const SimilarityFactor> factor, const EnergyWeights& weights = {},
-         double exponent_cutoff = 12.0);
+         double exponent_cutoff = 12.0, const EnergyOptions& options = {});
 
   void SetImage(std::vector<ImageGaussian> image) { similarity_.SetImage(std::move(image)); }
   SmoothnessTerm& smoothness() { return smoothness_; }
@@ -56,6 +88,8 @@ class Energy {
   CollisionTerm collision_;
   JointLimitTerm limits_;
   SmoothnessTerm smoothness_;
+  JointCouplingTerm coupling_;
+  AbductionFlexionTerm abduction_flexion_;
   EnergyCounters counters_;
 };
 

@@ -38,11 +38,11 @@ double ProjectedSelfSimilarity(const HandModel& model, const CameraIntrinsics& i
 HandFitScore ScoreHandScales(const HandModel& base, const HandScales& scales,
                              const CameraIntrinsics& intrinsics,
                              const std::vector<HandFitFrame>& frames, const HandFitConfig& config,
-                             const EnergyWeights& weights, double exponent_cutoff,
+                             const EnergySettings& settings, double exponent_cutoff,
                              const OptimizerConfig& optimizer) {
   const HandModel model = ScaledHandModel(base, scales.length, scales.width, scales.sigma);
-  Energy energy(model, intrinsics, std::make_shared<DepthSimilarityFactor>(), weights,
-                exponent_cutoff);
+  Energy energy(model, intrinsics, std::make_shared<DepthSimilarityFactor>(), settings.weights,
+                exponent_cutoff, settings.options);
   OptimizerConfig pose_optimizer = optimizer;
   pose_optimizer.iterations = config.pose_iterations;
   HandFitScore score;
@@ -63,7 +63,7 @@ HandFitScore ScoreHandScales(const HandModel& base, const HandScales& scales,
 
 HandFitResult FitHandScales(const HandModel& base, const CameraIntrinsics& intrinsics,
                             const std::vector<HandFitFrame>& frames, const HandFitConfig& config,
-                            const EnergyWeights& weights, double exponent_cutoff,
+                            const EnergySettings& settings, double exponent_cutoff,
                             const OptimizerConfig& optimizer) {
   if (frames.empty()) throw std::invalid_argument("FitHandScales: no frames");
   if (!(config.min_scale > 0.0 && config.min_scale < config.max_scale) || config.steps < 2 ||
@@ -72,7 +72,7 @@ HandFitResult FitHandScales(const HandModel& base, const CameraIntrinsics& intri
   }
   HandFitResult result;
   const auto score = [&](const HandScales& scales) {
-    HandFitScore s = ScoreHandScales(base, scales, intrinsics, frames, config, weights,
+    HandFitScore s = ScoreHandScales(base, scales, intrinsics, frames, config, settings,
                                      exponent_cutoff, optimizer);
     ++result.candidates;
     result.evaluations += s.evaluations;

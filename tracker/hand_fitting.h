@@ -39,7 +39,7 @@ struct HandFitScore {
 HandFitScore ScoreHandScales(const HandModel& base, const HandScales& scales,
                              const CameraIntrinsics& intrinsics,
                              const std::vector<HandFitFrame>& frames, const HandFitConfig& config,
-                             const EnergyWeights& weights, double exponent_cutoff,
+                             const EnergySettings& settings, double exponent_cutoff,
                              const OptimizerConfig& optimizer);
 
 // Greedy coordinate search: config.rounds passes over (length, width, sigma); each
@@ -55,7 +55,7 @@ HandFitScore ScoreHandScales(const HandModel& base, const HandScales& scales,
 // std::invalid_argument for no frames or a config out of range.
 HandFitResult FitHandScales(const HandModel& base, const CameraIntrinsics& intrinsics,
                             const std::vector<HandFitFrame>& frames, const HandFitConfig& config,
-                            const EnergyWeights& weights, double exponent_cutoff,
+                            const EnergySettings& settings, double exponent_cutoff,
                             const OptimizerConfig& optimizer);
 
 }  // namespace handloop::tracker

@@ -3,7 +3,8 @@
 //   E_sim = 1 / E(C_I, C_I) * sum_p sum_q factor(p, q) D_pq,
 // D_pq the 2D overlap of projected model Gaussian p and image Gaussian q. Model
 // Gaussians project scaled-orthographically: mu_p = K mu_h, sigma_p = sigma_h f / z with
-// f = sqrt(fx fy) (the paper's single focal length), surface depth d_p = z - sigma_h.
+// f = sqrt(fx fy) (the paper's single focal length), surface depth d_p = z - k sigma_h
+// (k = 1 in the paper, surface_depth_scale here).
 // The factor is pluggable: the depth factor of equation 6 here, the label factor of
 // section 4.3 with the forest (issue 6).
 #ifndef HANDLOOP_TRACKER_SIMILARITY_TERM_H_
@@ -63,13 +64,28 @@ class DepthSimilarityFactor : public SimilarityFactor {
   }
 };
 
+// Soft exclusivity (not in the paper): image Gaussian q counts T_q g(A_q / T_q)
+// instead of A_q = sum_p factor(p, q) D_pq, with T_q = cap_scale R_q,
+// R_q = sum_q' D_qq' the image's own overlap with q (sum_q R_q = E(C_I, C_I)) and
+// g(x) = x / (1 + x^n)^(1/n), n = sharpness: about x while the model explains less of
+// q than T_q, saturating at T_q beyond, so data explained once pays nothing more for a
+// second model Gaussian (hidden ones moved onto visible data). cap_scale 0: off
+// (equation 5). Factors must be >= 0 with it.
+struct ExclusivityConfig {
+  double cap_scale = 0.0;
+  double sharpness = 4.0;
+};
+
 class SimilarityTerm : public EnergyTerm {
  public:
   // Pairs whose overlap exponent d^2 / (2 (s_p^2 + s_q^2)) exceeds exponent_cutoff are
   // skipped (they add less than exp(-cutoff) of a full overlap each); infinity keeps
   // every pair.
+  // surface_depth_scale: k in d_p = z - k sigma_h. Throws std::invalid_argument for
+  // bad intrinsics, cutoff or options.
   SimilarityTerm(const CameraIntrinsics& intrinsics, std::shared_ptr<const SimilarityFactor> factor,
-                 double exponent_cutoff = 12.0);
+                 double exponent_cutoff = 12.0, const ExclusivityConfig& exclusivity = {},
+                 double surface_depth_scale = 1.0);
 
   // The frame's Gaussians; builds the index over them and computes the normalization
   // E(C_I, C_I) (all pairs, including each Gaussian with itself, under the same
@@ -87,10 +103,14 @@ class SimilarityTerm : public EnergyTerm {
   double focal_;
   std::shared_ptr<const SimilarityFactor> factor_;
   double exponent_cutoff_;
+  ExclusivityConfig exclusivity_;
+  double surface_depth_scale_;
   std::vector<ImageGaussian> image_;  // sorted by centre x (stable)
   // The index the pair loops query (tracker/internal/gaussian_grid.h); immutable and
   // shared by copies of the term, replaced by SetImage.
   std::shared_ptr<const internal::GaussianGrid> grid_;
+  // With the exclusivity, 1 / T_q per grid item (padded); shared like grid_.
+  std::shared_ptr<const std::vector<double>> inverse_caps_;
   double normalization_ = 0.0;
 };
 

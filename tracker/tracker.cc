@@ -80,7 +80,8 @@ struct Tracker::State {
     const int workers = std::max(1, std::min(config.threads, config.particles.count));
     const auto factor = std::make_shared<DepthSimilarityFactor>();
     for (int i = 0; i < workers; ++i) {
-      energies.emplace_back(model, intrinsics, factor, config.weights, config.exponent_cutoff);
+      energies.emplace_back(model, intrinsics, factor, config.weights, config.exponent_cutoff,
+                            config.energy_options);
     }
   }
 
@@ -185,9 +186,9 @@ struct Tracker::State {
     fit_frames.push_back({gaussians.gaussians, result->pose});
     if (static_cast<int>(fit_frames.size()) < config.hand_fit.frames) return;
     const Clock::time_point start = Clock::now();
-    const HandFitResult fit =
-        FitHandScales(DefaultHandModel(), intrinsics, fit_frames, config.hand_fit, config.weights,
-                      config.exponent_cutoff, config.optimizer);
+    const HandFitResult fit = FitHandScales(
+        DefaultHandModel(), intrinsics, fit_frames, config.hand_fit,
+        {config.weights, config.energy_options}, config.exponent_cutoff, config.optimizer);
     model = fit.model;
     scales = fit.scales;
     MakeEnergies();

@@ -68,6 +68,26 @@ const std::vector<Key>& Keys() {
                      [](C& c) { return &c.weights.limits; }));
     k.push_back(Real("weight_smoothness", 0, 1000, "w_s of equation 2",
                      [](C& c) { return &c.weights.smoothness; }));
+    k.push_back(Real("weight_coupling", 0, 1000, "w_cpl: DIP flexion following PIP (not in paper)",
+                     [](C& c) { return &c.weights.coupling; }));
+    k.push_back(Real("weight_abduction_flexion", 0, 1000,
+                     "w_abf: MCP abduction limit shrinking in flexion (not in paper)",
+                     [](C& c) { return &c.weights.abduction_flexion; }));
+    k.push_back(Real("exclusivity_cap", 0, 100, "E_sim soft exclusivity cap T_q / R_q, 0: off",
+                     [](C& c) { return &c.energy_options.exclusivity.cap_scale; }));
+    k.push_back(Real("exclusivity_sharpness", 0.5, 64, "n of the exclusivity's saturation",
+                     [](C& c) { return &c.energy_options.exclusivity.sharpness; }));
+    k.push_back(Real("surface_depth_scale", 0, 3, "k of E_sim's surface depth z - k sigma",
+                     [](C& c) { return &c.energy_options.surface_depth_scale; }));
+    k.push_back(Real("collision_sigma_scale", 0.1, 3, "E_col's sigmas, times the model's",
+                     [](C& c) { return &c.energy_options.collision_sigma_scale; }));
+    k.push_back(Real("collision_contact", 0, 3,
+                     "E_col counts overlap beyond spheres at this x touching, 0: all",
+                     [](C& c) { return &c.energy_options.collision_contact; }));
+    k.push_back(Real("coupling_ratio", 0, 2, "E_cpl's DIP / PIP flexion ratio",
+                     [](C& c) { return &c.energy_options.coupling_ratio; }));
+    k.push_back(Real("abduction_reduction", 0, 1, "share of the MCP abduction limit lost at 90 deg",
+                     [](C& c) { return &c.energy_options.abduction_reduction; }));
     k.push_back(Real("exponent_cutoff", 0.5, 100, "overlap pairs beyond exp(-cutoff) are skipped",
                      [](C& c) { return &c.exponent_cutoff; }));
     k.push_back(Integer("iterations", 0, 1000, "optimizer iterations per particle and frame",

@@ -57,6 +57,7 @@ struct TrackerConfig {
   HandScales hand_scales;  // of the default model, before any fit (e.g. a known user)
   DepthGaussiansConfig depth;
   EnergyWeights weights;
+  EnergyOptions energy_options;   // the paper's by default; AnatomicalEnergy() in energy.h
   double exponent_cutoff = 12.0;  // see SimilarityTerm
   OptimizerConfig optimizer;      // iterations = per particle and frame
   ParticleConfig particles;

@@ -36,7 +36,8 @@ double MeanFingertipError(const std::array<Eigen::Vector3d, kNumKeypoints>& esti
 // Tracks each named pose from an offset start; returns the poses whose mean fingertip
 // error ends within 8 mm. Prints the errors and the energies at the result and at
 // the truth.
-std::vector<std::string> ConvergedPoses(const std::vector<std::string>& poses) {
+std::vector<std::string> ConvergedPoses(const std::vector<std::string>& poses,
+                                        const EnergySettings& settings) {
   const sim::CameraIntrinsics sim_intrinsics;
   CameraIntrinsics intrinsics;  // the same Senz3D defaults, the tracker's own type
   sim::SimulatedCamera camera(DefaultRig(), sim_intrinsics,
@@ -56,7 +57,8 @@ std::vector<std::string> ConvergedPoses(const std::vector<std::string>& poses) {
     sim::CapturedFrame frame;
     camera.Capture(scene, 0, 0.0, &frame);
 
-    Energy energy(model, intrinsics, std::make_shared<DepthSimilarityFactor>());
+    Energy energy(model, intrinsics, std::make_shared<DepthSimilarityFactor>(), settings.weights,
+                  12.0, settings.options);
     energy.SetImage(ComputeDepthGaussians(frame.sensor.depth, DepthGaussiansConfig()).gaussians);
     // The same DOF conventions on both sides: the truth in tracker DOFs is the sim's.
     Pose truth;
@@ -83,7 +85,23 @@ std::vector<std::string> ConvergedPoses(const std::vector<std::string>& poses) {
 
 TEST(ConvergenceTest, ReachesOpenPosesFromAnOffsetStart) {
   const std::vector<std::string> poses = {"open", "relaxed", "count_3", "tiger_grasp"};
-  EXPECT_EQ(ConvergedPoses(poses), poses);
+  EXPECT_EQ(ConvergedPoses(poses, PaperEnergy()), poses);
+}
+
+// The anatomical energy (tracker/README.md, "Convergence"): soft exclusivity in E_sim,
+// collisions beyond contact weighted 3, the DIP-PIP coupling and the MCP abduction
+// limit in flexion.
+TEST(ConvergenceTest, AnatomicalEnergyReachesElevenPosesIncludingPinchFromAnOffsetStart) {
+  const std::vector<std::string> poses = {"open",    "relaxed", "count_3", "tiger_grasp",
+                                          "count_2", "count_4", "count_5", "pinch",
+                                          "point",   "v_sign",  "count_1"};
+  EXPECT_EQ(ConvergedPoses(poses, AnatomicalEnergy()), poses);
+}
+
+// Not yet with the anatomical energy for the fist: 9.9 mm (count_1, 5.1 mm, passes here).
+TEST(ConvergenceTest, DISABLED_AnatomicalEnergyReachesTheFistFromAnOffsetStart) {
+  const std::vector<std::string> poses = {"fist", "count_1"};
+  EXPECT_EQ(ConvergedPoses(poses, AnatomicalEnergy()), poses);
 }
 
 // Not yet: on these the depth-only energy is higher at the pose the optimizer finds
@@ -92,7 +110,7 @@ TEST(ConvergenceTest, ReachesOpenPosesFromAnOffsetStart) {
 // is the paper's answer for part of it.
 TEST(ConvergenceTest, DISABLED_ReachesCurledPosesFromAnOffsetStart) {
   const std::vector<std::string> poses = {"fist", "pinch", "point", "v_sign"};
-  EXPECT_EQ(ConvergedPoses(poses), poses);
+  EXPECT_EQ(ConvergedPoses(poses, PaperEnergy()), poses);
 }
 
 }  // namespace

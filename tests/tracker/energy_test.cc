@@ -127,7 +127,35 @@ TEST_F(EnergyGradientTest, SimilarityWithTheDefaultCutoff) {
   CheckTerm(term, "E_sim (cutoff)");
 }
 
+TEST_F(EnergyGradientTest, SimilarityWithExclusivity) {
+  ExclusivityConfig exclusivity;
+  exclusivity.cap_scale = 0.5;
+  SimilarityTerm term(intrinsics_, factor_, std::numeric_limits<double>::infinity(), exclusivity,
+                      0.8);
+  term.SetImage(image_);
+  CheckTerm(term, "E_sim (exclusivity)");
+  exclusivity.sharpness = 2.5;  // the general power, not the n = 4 special case
+  SimilarityTerm general(intrinsics_, factor_, 12.0, exclusivity);
+  general.SetImage(image_);
+  CheckTerm(general, "E_sim (exclusivity, n 2.5, cutoff)");
+}
+
+TEST_F(EnergyGradientTest, SimilarityWithSurfaceDepthScale) {
+  SimilarityTerm term(intrinsics_, factor_, 12.0, ExclusivityConfig(), 0.8);
+  term.SetImage(image_);
+  CheckTerm(term, "E_sim (d_p = z - 0.8 sigma)");
+}
+
 TEST_F(EnergyGradientTest, Collision) { CheckTerm(CollisionTerm(model_), "E_col"); }
+
+TEST_F(EnergyGradientTest, CollisionOnShrunkenSigmas) {
+  CheckTerm(CollisionTerm(model_, 0.7), "E_col (0.7 sigma)");
+}
+
+TEST_F(EnergyGradientTest, CollisionBeyondContact) {
+  CheckTerm(CollisionTerm(model_, 1.0, 1.0), "E_col (contact 1)");
+  CheckTerm(CollisionTerm(model_, 0.7, 0.8), "E_col (0.7 sigma, contact 0.8)");
+}
 
 TEST_F(EnergyGradientTest, JointLimits) {
   // Outside the limits too: random poses widened by half a range each way.
@@ -146,6 +174,41 @@ TEST_F(EnergyGradientTest, JointLimits) {
     ExpectGradientsMatch(analytic, NumericGradient(value, pose), "E_lim", &checked, &kinks);
   }
   ExpectFewKinks(checked, kinks, "E_lim");
+}
+
+TEST_F(EnergyGradientTest, JointCoupling) { CheckTerm(JointCouplingTerm(), "E_cpl"); }
+
+TEST_F(EnergyGradientTest, AbductionFlexion) {
+  CheckTerm(AbductionFlexionTerm(), "E_abf");
+  CheckTerm(AbductionFlexionTerm(0.5), "E_abf (c 0.5)");
+}
+
+TEST(AbductionFlexionTermTest, ZeroWithinTheLimitAndTightInFlexion) {
+  const HandModel model = DefaultHandModel();
+  Pose pose = Pose::Zero();
+  pose[kRingMcpAbd] = 25.0 * M_PI / 180.0;  // straight finger: within 30 degrees
+  EXPECT_EQ(testing::EvaluateTerm(AbductionFlexionTerm(), model, pose, nullptr), 0.0);
+  pose[kRingMcpFlex] = M_PI / 2.0;  // bent 90 degrees: the limit is 6 degrees
+  const double excess = 19.0 * M_PI / 180.0;
+  EXPECT_NEAR(testing::EvaluateTerm(AbductionFlexionTerm(), model, pose, nullptr), excess * excess,
+              1e-12);
+  pose[kRingMcpAbd] = -pose[kRingMcpAbd];  // symmetric
+  EXPECT_NEAR(testing::EvaluateTerm(AbductionFlexionTerm(), model, pose, nullptr), excess * excess,
+              1e-12);
+}
+
+TEST(EnergyOptionsTest, BadOptionsAreRefused) {
+  const HandModel model = DefaultHandModel();
+  const auto factor = std::make_shared<DepthSimilarityFactor>();
+  EnergyOptions options;
+  options.collision_sigma_scale = 0.0;
+  EXPECT_THROW(Energy(model, CameraIntrinsics(), factor, {}, 12.0, options), std::invalid_argument);
+  options = EnergyOptions();
+  options.collision_contact = -1.0;
+  EXPECT_THROW(Energy(model, CameraIntrinsics(), factor, {}, 12.0, options), std::invalid_argument);
+  options = EnergyOptions();
+  options.exclusivity.sharpness = 0.0;
+  EXPECT_THROW(Energy(model, CameraIntrinsics(), factor, {}, 12.0, options), std::invalid_argument);
 }
 
 TEST_F(EnergyGradientTest, Smoothness) {
@@ -171,6 +234,31 @@ TEST_F(EnergyGradientTest, FullEnergy) {
   }
   ExpectFewKinks(checked, kinks, "E");
   EXPECT_GT(energy.counters().gaussian_pairs, 0);
+}
+
+// Every option of the anatomical energy on at once (convergence_test.cc's settings).
+TEST_F(EnergyGradientTest, FullAnatomicalEnergy) {
+  const EnergySettings settings = AnatomicalEnergy();
+  Energy energy(model_, intrinsics_, factor_, settings.weights,
+                std::numeric_limits<double>::infinity(), settings.options);
+  energy.SetImage(image_);
+  std::mt19937_64 random(19);
+  energy.smoothness().SetHistory(RandomPose(random), RandomPose(random));
+  int checked = 0, kinks = 0;
+  for (int i = 0; i < kPoses; ++i) {
+    const Pose pose = RandomPose(random);
+    PoseGradient analytic;
+    EnergyParts parts;
+    energy.Evaluate(pose, &analytic, &parts);
+    EXPECT_NEAR(parts.total,
+                parts.similarity - 3.0 * parts.collision - 0.2 * parts.limits - parts.smoothness -
+                    0.3 * parts.coupling - 0.3 * parts.abduction_flexion,
+                1e-12);
+    const auto value = [&](const Pose& p) { return energy.Evaluate(p, nullptr); };
+    ExpectGradientsMatch(analytic, NumericGradient(value, pose), "E (anatomical)", &checked,
+                         &kinks);
+  }
+  ExpectFewKinks(checked, kinks, "E (anatomical)");
 }
 
 }  // namespace

@@ -84,11 +84,11 @@ TEST(HandFittingTest, LargeHandGetsALargerModel) {
 TEST(HandFittingTest, RefusesNoFramesAndABadRange) {
   const HandModel model = DefaultHandModel();
   HandFitConfig config;
-  EXPECT_THROW(FitHandScales(model, CameraIntrinsics(), {}, config, EnergyWeights(), 12.0,
-                             OptimizerConfig()),
-               std::invalid_argument);
+  EXPECT_THROW(
+      FitHandScales(model, CameraIntrinsics(), {}, config, PaperEnergy(), 12.0, OptimizerConfig()),
+      std::invalid_argument);
   config.min_scale = 1.3;
-  EXPECT_THROW(FitHandScales(model, CameraIntrinsics(), {HandFitFrame()}, config, EnergyWeights(),
+  EXPECT_THROW(FitHandScales(model, CameraIntrinsics(), {HandFitFrame()}, config, PaperEnergy(),
                              12.0, OptimizerConfig()),
                std::invalid_argument);
 }

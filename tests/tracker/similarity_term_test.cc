@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <random>
 #include <utility>
@@ -11,6 +12,7 @@
 
 #include "tests/tracker/energy_test_scenes.h"
 #include "tracker/energy.h"
+#include "tracker/gaussian_overlap.h"
 
 namespace handloop::tracker {
 namespace {
@@ -169,19 +171,72 @@ TEST(SimilarityTermTest, LinearDepthFormMatchesPerPairFactorCalls) {
       factors = {
           {std::make_shared<DepthSimilarityFactor>(), std::make_shared<GenericDepthFactor>()},
           {std::make_shared<LabelFactor>(true), std::make_shared<LabelFactor>(false)}};
+  ExclusivityConfig exclusive;
+  exclusive.cap_scale = 0.5;
   for (const auto& [linear, generic] : factors) {
-    SimilarityTerm fast(intrinsics, linear), slow(intrinsics, generic);
-    fast.SetImage(image);
-    slow.SetImage(image);
-    std::mt19937_64 random(19);
-    for (int i = 0; i < 20; ++i) {
-      const Pose pose = testing::RandomPose(random);
-      const Evaluation a = EvaluateWithCounters(fast, model, pose);
-      const Evaluation b = EvaluateWithCounters(slow, model, pose);
-      EXPECT_EQ(a.pairs, b.pairs) << i;
-      EXPECT_NEAR(a.value, b.value, 1e-12 * std::abs(b.value)) << i;
-      const double scale = b.gradient.cwiseAbs().maxCoeff();
-      EXPECT_LE((a.gradient - b.gradient).cwiseAbs().maxCoeff(), 1e-10 * scale) << i;
+    for (const ExclusivityConfig& exclusivity : {ExclusivityConfig(), exclusive}) {
+      SimilarityTerm fast(intrinsics, linear, 12.0, exclusivity, 0.9);
+      SimilarityTerm slow(intrinsics, generic, 12.0, exclusivity, 0.9);
+      fast.SetImage(image);
+      slow.SetImage(image);
+      std::mt19937_64 random(19);
+      for (int i = 0; i < 20; ++i) {
+        const Pose pose = testing::RandomPose(random);
+        const Evaluation a = EvaluateWithCounters(fast, model, pose);
+        const Evaluation b = EvaluateWithCounters(slow, model, pose);
+        EXPECT_EQ(a.pairs, b.pairs) << i;
+        EXPECT_NEAR(a.value, b.value, 1e-12 * std::abs(b.value)) << i;
+        const double scale = b.gradient.cwiseAbs().maxCoeff();
+        EXPECT_LE((a.gradient - b.gradient).cwiseAbs().maxCoeff(), 1e-10 * scale) << i;
+      }
+    }
+  }
+}
+
+// The soft exclusivity against a direct sum over every pair (no cutoff):
+// sum_q T_q g(A_q / T_q) / E(C_I, C_I).
+TEST(SimilarityTermTest, ExclusivityMatchesADirectSum) {
+  const CameraIntrinsics intrinsics;
+  const HandModel model = DefaultHandModel();
+  const std::vector<ImageGaussian> image = ProjectedModel(model, BasePose(), intrinsics);
+  const DepthSimilarityFactor factor;
+  const double focal = std::sqrt(intrinsics.fx * intrinsics.fy);
+  for (const double sharpness : {4.0, 2.5}) {
+    ExclusivityConfig exclusivity;
+    exclusivity.cap_scale = 0.5;
+    exclusivity.sharpness = sharpness;
+    SimilarityTerm term(intrinsics, std::make_shared<DepthSimilarityFactor>(),
+                        std::numeric_limits<double>::infinity(), exclusivity);
+    term.SetImage(image);
+    std::mt19937_64 random(29);
+    for (int i = 0; i < 5; ++i) {
+      const Pose pose = i == 0 ? BasePose() : testing::RandomPose(random);
+      const std::vector<PosedGaussian> gaussians =
+          PoseGaussians(model, ForwardKinematics(model.skeleton, pose));
+      double total = 0.0, normalization = 0.0;
+      for (const ImageGaussian& q : image) {
+        const double sq = q.sigma * q.sigma;
+        double r = 0.0, a = 0.0;
+        for (const ImageGaussian& other : image) {
+          r += Overlap2d(sq, other.sigma * other.sigma, (q.center - other.center).squaredNorm());
+        }
+        for (const PosedGaussian& g : gaussians) {
+          const double z = g.center.z();
+          if (!(z > g.sigma)) continue;
+          const Eigen::Vector2d uv(intrinsics.fx * g.center.x() / z + intrinsics.cx,
+                                   intrinsics.fy * g.center.y() / z + intrinsics.cy);
+          const double sigma_p = g.sigma * focal / z;
+          double unused = 0.0;
+          a += factor.Factor(g, z - g.sigma, q, &unused) *
+               Overlap2d(sigma_p * sigma_p, sq, (uv - q.center).squaredNorm());
+        }
+        normalization += r;
+        const double cap = 0.5 * r;
+        total += cap * (a / cap) / std::pow(1.0 + std::pow(a / cap, sharpness), 1.0 / sharpness);
+      }
+      EXPECT_NEAR(Similarity(term, model, pose), total / normalization,
+                  1e-12 * total / normalization)
+          << sharpness << " " << i;
     }
   }
 }

@@ -41,11 +41,46 @@ TEST(TrackerConfigTest, SetsEveryKindOfKey) {
   EXPECT_EQ(config.depth.far_mm, 800.0);
 }
 
+// The anatomical energy (energy.h) from keys alone.
+TEST(TrackerConfigTest, EnergyKeysSetTheAnatomicalEnergy) {
+  const TrackerConfig config = TrackerConfigFromMap({{"weight_collision", "3"},
+                                                     {"weight_coupling", "0.3"},
+                                                     {"weight_abduction_flexion", "0.3"},
+                                                     {"exclusivity_cap", "0.5"},
+                                                     {"exclusivity_sharpness", "4"},
+                                                     {"collision_contact", "1"},
+                                                     {"collision_sigma_scale", "1"},
+                                                     {"surface_depth_scale", "1"},
+                                                     {"coupling_ratio", "0.6666666666666666"},
+                                                     {"abduction_reduction", "0.8"}});
+  const EnergySettings anatomical = AnatomicalEnergy();
+  EXPECT_EQ(config.weights.collision, anatomical.weights.collision);
+  EXPECT_EQ(config.weights.coupling, anatomical.weights.coupling);
+  EXPECT_EQ(config.weights.abduction_flexion, anatomical.weights.abduction_flexion);
+  const EnergyOptions& o = config.energy_options;
+  EXPECT_EQ(o.exclusivity.cap_scale, anatomical.options.exclusivity.cap_scale);
+  EXPECT_EQ(o.exclusivity.sharpness, anatomical.options.exclusivity.sharpness);
+  EXPECT_EQ(o.collision_contact, anatomical.options.collision_contact);
+  EXPECT_EQ(o.collision_sigma_scale, anatomical.options.collision_sigma_scale);
+  EXPECT_EQ(o.surface_depth_scale, anatomical.options.surface_depth_scale);
+  EXPECT_NEAR(o.coupling_ratio, anatomical.options.coupling_ratio, 1e-15);
+  EXPECT_EQ(o.abduction_reduction, anatomical.options.abduction_reduction);
+  // The defaults are the paper's energy.
+  const TrackerConfig defaults;
+  EXPECT_EQ(defaults.weights.coupling, 0.0);
+  EXPECT_EQ(defaults.weights.abduction_flexion, 0.0);
+  EXPECT_EQ(defaults.energy_options.exclusivity.cap_scale, 0.0);
+  EXPECT_EQ(defaults.energy_options.collision_contact, 0.0);
+  EXPECT_THROW(TrackerConfigFromMap({{"collision_sigma_scale", "0"}}), std::invalid_argument);
+  EXPECT_THROW(TrackerConfigFromMap({{"exclusivity_sharpness", "0"}}), std::invalid_argument);
+}
+
 TEST(TrackerConfigTest, ValuesRoundTripThroughText) {
   TrackerConfig config;
   config.exponent_cutoff = 7.25;
   config.particles.alpha_sigma = 0.1;
   config.hand_fit.steps = 5;
+  config.energy_options = AnatomicalEnergy().options;
   const TrackerConfig back = TrackerConfigFromMap(TrackerConfigValues(config));
   EXPECT_EQ(TrackerConfigValues(back), TrackerConfigValues(config));
   EXPECT_EQ(back.exponent_cutoff, 7.25);

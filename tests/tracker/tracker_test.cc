@@ -78,6 +78,42 @@ TEST(TrackerTest, TracksAMotion) {
   EXPECT_LT(sum / sequence.depth.size(), 12.0);
 }
 
+// Closing to a fist in 1 s and opening again: the paper's depth-only energy drifts to
+// 20 mm at the fist (curled fingers slide onto data the palm explains); the anatomical
+// settings stay near 11 mm at worst (tracker/README.md, "Convergence"). At twice the
+// speed neither holds the fist (23 and 19 mm), and the anatomical one is slower to
+// open again.
+TEST(TrackerTest, AnatomicalEnergyTracksAFistClosingAndOpening) {
+  const Sequence closing =
+      Interpolated(NamedPoseScene("open", 30, 400, 0.1), NamedPoseScene("fist", 30, 400, 0.1), 60);
+  const Sequence opening = Interpolated(NamedPoseScene("fist", 30, 400, 0.1),
+                                        NamedPoseScene("open", 30, 400, 0.1), 60, 6);
+  double mean_error[2] = {0.0, 0.0};
+  for (const bool anatomical : {false, true}) {
+    TrackerConfig config;
+    if (anatomical) {
+      config.weights = AnatomicalEnergy().weights;
+      config.energy_options = AnatomicalEnergy().options;
+    }
+    Tracker tracker(CameraIntrinsics(), config);
+    double sum = 0.0, worst = 0.0;
+    int frames = 0;
+    for (const Sequence* part : {&closing, &opening}) {
+      for (size_t i = 0; i < part->depth.size(); ++i, ++frames) {
+        const TrackResult result = tracker.Track(part->depth[i], frames / 60.0);
+        const double error = MeanFingertipError(result.keypoints, part->truth[i]);
+        sum += error;
+        worst = std::max(worst, error);
+      }
+    }
+    mean_error[anatomical] = sum / frames;
+    std::cout << (anatomical ? "anatomical" : "paper") << " energy: mean fingertip error "
+              << mean_error[anatomical] << " mm, worst " << worst << " mm\n";
+  }
+  EXPECT_LT(mean_error[1], mean_error[0]);
+  EXPECT_LT(mean_error[1], 10.0);
+}
+
 TEST(TrackerTest, LosesTheHandWithoutDataAndRecoversWhenItReturns) {
   const Sequence sequence = Interpolated(NamedPoseScene("open", 20, 400, 0.2),
                                          NamedPoseScene("relaxed", 30, 390, 0.25), 12);

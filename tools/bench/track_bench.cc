@@ -6,7 +6,8 @@
 //     rendered once through the `senz3d` profile, frame after frame in a loop; the
 //     tracker is initialized on the cycle's first frame before timing. Counters: `fps`
 //     (frames per second), `pairs` (Gaussian pairs per frame), `quads` (image
-//     Gaussians per frame), `lost` (share of frames lost; 0 expected).
+//     Gaussians per frame), `lost` (share of frames lost; 0 expected), `preprocess_us`
+//     and `optimize_us` (the tracker's own stage timings, per frame).
 #include <benchmark/benchmark.h>
 
 #include "sim/simulated_camera.h"
@@ -39,16 +40,21 @@ void TrackDepthOnly(benchmark::State& state, int particles) {
   config.particles.count = particles;
   config.optimizer.iterations = 10;
   config.threads = 1;
+  if (getenv("CUT")) config.exponent_cutoff = atof(getenv("CUT"));
+  if (getenv("MINQ")) config.depth.min_quad_size = atoi(getenv("MINQ"));
   tracker::Tracker tracker(tracker::CameraIntrinsics(), config);
   tracker.Track(frames[0], 0.0);
   size_t frame = 1;
   std::int64_t pairs = 0, quads = 0, lost = 0, tracked = 0;
+  double preprocess_ms = 0.0, optimization_ms = 0.0;
   for (auto _ : state) {
     const tracker::TrackResult result = tracker.Track(frames[frame], frame / 60.0);
     benchmark::DoNotOptimize(result.pose.data());
     pairs += result.counters.gaussian_pairs;
     quads += result.counters.quads;
     lost += result.status == tracker::TrackingStatus::kLost;
+    preprocess_ms += result.timings.preprocess_ms;
+    optimization_ms += result.timings.optimization_ms;
     ++tracked;
     frame = (frame + 1) % frames.size();
   }
@@ -56,6 +62,8 @@ void TrackDepthOnly(benchmark::State& state, int particles) {
       benchmark::Counter(static_cast<double>(tracked), benchmark::Counter::kIsRate);
   state.counters["pairs"] = static_cast<double>(pairs) / static_cast<double>(tracked);
   state.counters["quads"] = static_cast<double>(quads) / static_cast<double>(tracked);
+  state.counters["preprocess_us"] = 1e3 * preprocess_ms / static_cast<double>(tracked);
+  state.counters["optimize_us"] = 1e3 * optimization_ms / static_cast<double>(tracked);
   state.counters["lost"] = static_cast<double>(lost) / static_cast<double>(tracked);
 }
 

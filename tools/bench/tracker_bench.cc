@@ -14,6 +14,8 @@
 //     gradient on that frame's Gaussians, at the true pose; counter `pairs` (model /
 //     image Gaussian pairs evaluated, including the collision pairs).
 //   BM_EnergyValue: the same without the gradient.
+//   BM_EnergyGradient/anatomical, BM_EnergyValue/anatomical: the same with
+//     AnatomicalEnergy() (energy.h) instead of the paper's.
 //   BM_SimilaritySetImage: SimilarityTerm::SetImage on that frame's Gaussians (the
 //     index over them and the normalization E(C_I, C_I), once per frame), including
 //     the copy of the Gaussians it takes; counter `gaussians`.
@@ -61,10 +63,12 @@ void Quadtree(benchmark::State& state, tracker::DepthGaussiansConfig config, boo
   state.counters["pixels"] = static_cast<double>(result.stats.pixels_used);
 }
 
-void EnergyEvaluation(benchmark::State& state, bool with_gradient) {
+void EnergyEvaluation(benchmark::State& state, bool with_gradient,
+                      const tracker::EnergySettings& settings) {
   const tracker::HandModel model = tracker::DefaultHandModel();
   tracker::Energy energy(model, tracker::CameraIntrinsics(),
-                         std::make_shared<tracker::DepthSimilarityFactor>());
+                         std::make_shared<tracker::DepthSimilarityFactor>(), settings.weights, 12.0,
+                         settings.options);
   energy.SetImage(
       tracker::ComputeDepthGaussians(HandBeforeWallFrame(), tracker::DepthGaussiansConfig())
           .gaussians);
@@ -93,9 +97,15 @@ void SimilaritySetImage(benchmark::State& state) {
 }
 
 const bool kRegistered = [] {
-  benchmark::RegisterBenchmark("BM_EnergyGradient", EnergyEvaluation, true)
+  const tracker::EnergySettings paper = tracker::PaperEnergy();
+  const tracker::EnergySettings anatomical = tracker::AnatomicalEnergy();
+  benchmark::RegisterBenchmark("BM_EnergyGradient", EnergyEvaluation, true, paper)
       ->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark("BM_EnergyValue", EnergyEvaluation, false)
+  benchmark::RegisterBenchmark("BM_EnergyValue", EnergyEvaluation, false, paper)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_EnergyGradient/anatomical", EnergyEvaluation, true, anatomical)
+      ->Unit(benchmark::kMicrosecond);
+  benchmark::RegisterBenchmark("BM_EnergyValue/anatomical", EnergyEvaluation, false, anatomical)
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_SimilaritySetImage", SimilaritySetImage)
       ->Unit(benchmark::kMicrosecond);

@@ -1,0 +1,231 @@
+// Experiment harness (disabled): every named pose from several offset starts, with the
+// energy's options from the environment (tracker/README.md, "Convergence"). Run with
+//   tracker_test --gtest_also_run_disabled_tests --gtest_filter='*Sweep*'
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "sim/hand_rig.h"
+#include "sim/mesh_generator.h"
+#include "sim/simulated_camera.h"
+#include "tracker/depth_gaussians.h"
+#include "tracker/energy.h"
+#include "tracker/gaussian_overlap.h"
+#include "tracker/optimizer.h"
+
+namespace handloop::tracker {
+namespace {
+
+double Env(const char* name, double fallback) {
+  const char* value = std::getenv(name);
+  return value ? std::atof(value) : fallback;
+}
+
+TEST(ConvergenceSweep, DISABLED_AllPoses) {
+  const sim::HandRig rig =
+      sim::BuildRig(sim::GenerateHandMesh(sim::HandShape(), sim::Side::kRight), sim::Side::kRight);
+  const sim::CameraIntrinsics sim_intrinsics;
+  CameraIntrinsics intrinsics;
+  sim::SimulatedCamera camera(rig, sim_intrinsics, sim::LoadSensorProfile("senz3d").parameters,
+                              /*seed=*/21);
+  const HandModel model = DefaultHandModel();
+  // ANATOMICAL=1 starts from AnatomicalEnergy() instead of the paper's.
+  const EnergySettings base = Env("ANATOMICAL", 0) > 0 ? AnatomicalEnergy() : PaperEnergy();
+  EnergyWeights weights = base.weights;
+  weights.collision = Env("COL_W", weights.collision);
+  weights.coupling = Env("CPL_W", weights.coupling);
+  weights.abduction_flexion = Env("ABF_W", weights.abduction_flexion);
+  EnergyOptions options = base.options;
+  options.coupling_ratio = Env("CPL_RATIO", options.coupling_ratio);
+  options.abduction_reduction = Env("ABF_C", options.abduction_reduction);
+  options.collision_contact = Env("COL_CONTACT", options.collision_contact);
+  options.surface_depth_scale = Env("DEPTH_K", options.surface_depth_scale);
+  options.collision_sigma_scale = Env("COL_SCALE", options.collision_sigma_scale);
+  options.exclusivity.cap_scale = Env("EXCL_CAP", options.exclusivity.cap_scale);
+  options.exclusivity.sharpness = Env("EXCL_N", options.exclusivity.sharpness);
+  const double collision_scale = options.collision_sigma_scale;
+  const int seeds = static_cast<int>(Env("SEEDS", 4));
+  OptimizerConfig config;
+  config.iterations = 30;
+  const std::vector<std::string> poses = {"open",    "relaxed", "count_5", "tiger_grasp",
+                                          "count_1", "count_2", "count_3", "count_4",
+                                          "fist",    "pinch",   "point",   "v_sign"};
+  int converged = 0, runs = 0, test_passed = 0;
+  double total_error = 0.0;
+  const char* only = std::getenv("POSES");  // optional comma-separated subset
+  for (size_t pose_index = 0; pose_index < poses.size(); ++pose_index) {
+    const std::string& name = poses[pose_index];
+    if (only && ("," + std::string(only) + ",").find("," + name + ",") == std::string::npos) {
+      continue;
+    }
+    sim::SceneState scene;
+    scene.hand_pose = *sim::FindNamedPose(name);
+    scene.hand_pose.dofs[1] = 50.0;
+    scene.hand_pose.dofs[2] = 400.0;
+    sim::CapturedFrame frame;
+    camera.Capture(scene, 0, 0.0, &frame);
+    Energy energy(model, intrinsics, std::make_shared<DepthSimilarityFactor>(), weights, 12.0,
+                  options);
+    energy.SetImage(ComputeDepthGaussians(frame.sensor.depth, DepthGaussiansConfig()).gaussians);
+    Pose truth;
+    for (int dof = 0; dof < kNumDofs; ++dof) truth[dof] = scene.hand_pose.dofs[dof];
+    const auto& true_keypoints = frame.truth.keypoints_camera;
+    const auto error = [&](const Pose& pose) {
+      const auto keypoints = ForwardKinematics(model.skeleton, pose).Keypoints();
+      double sum = 0.0;
+      for (int tip : {4, 8, 12, 16, 20}) sum += (keypoints[tip] - true_keypoints[tip]).norm();
+      return sum / 5.0;
+    };
+    const double truth_energy = energy.Evaluate(truth, nullptr);
+    const OptimizerResult from_truth = MaximizeEnergy(energy, truth, config);
+    std::printf("%-12s truth E %.4f | from truth: E %.4f err %5.2f |", name.c_str(), truth_energy,
+                from_truth.energy, error(from_truth.pose));
+    if (Env("DEBUG", 0) > 0) {
+      EnergyParts t, f;
+      energy.Evaluate(truth, nullptr, &t);
+      energy.Evaluate(from_truth.pose, nullptr, &f);
+      std::printf(
+          "\n  parts truth sim %.4f col %.4f lim %.4f cpl %.4f | found sim %.4f col %.4f lim %.4f "
+          "cpl %.4f\n ",
+          t.similarity, t.collision, t.limits, t.coupling, f.similarity, f.collision, f.limits,
+          f.coupling);
+      for (int dof = 0; dof < kNumDofs; ++dof) {
+        const double d = from_truth.pose[dof] - truth[dof];
+        std::printf(" %.*s %.1f", static_cast<int>(GetDofInfo(dof).name.size()),
+                    GetDofInfo(dof).name.data(), dof < 3 ? d : d * 180.0 / M_PI);
+      }
+      std::printf("\n");
+      // Which term pulls each drifting DOF: the change of each part when only that DOF
+      // moves from the truth to the pose found.
+      for (int dof = 0; dof < kNumDofs; ++dof) {
+        const double d = from_truth.pose[dof] - truth[dof];
+        if (std::abs(dof < 3 ? d : d * 180.0 / M_PI) < 3.0) continue;
+        Pose moved = truth;
+        moved[dof] = from_truth.pose[dof];
+        EnergyParts m;
+        energy.Evaluate(moved, nullptr, &m);
+        std::printf("   %-16.*s dE %+.4f: sim %+.4f col %+.4f lim %+.4f cpl %+.4f\n",
+                    static_cast<int>(GetDofInfo(dof).name.size()), GetDofInfo(dof).name.data(),
+                    m.total - t.total, m.similarity - t.similarity, m.collision - t.collision,
+                    m.limits - t.limits, m.coupling - t.coupling);
+      }
+    }
+    if (Env("DEBUG", 0) > 1) {
+      // The collision pairs at the truth and at the pose found, largest first.
+      CollisionTerm collision(model, collision_scale, options.collision_contact);
+      for (const Pose* pose : std::vector<const Pose*>{&truth, &from_truth.pose}) {
+        const auto posed = PoseGaussians(model, ForwardKinematics(model.skeleton, *pose));
+        std::vector<std::pair<double, std::pair<int, int>>> list;
+        for (const auto& [p, q] : collision.pairs()) {
+          const double sa = collision_scale * collision_scale * posed[p].sigma * posed[p].sigma;
+          const double sb = collision_scale * collision_scale * posed[q].sigma * posed[q].sigma;
+          const double o = Overlap3d(sa, sb, (posed[p].center - posed[q].center).squaredNorm());
+          list.push_back({o / collision.normalization(), {p, q}});
+        }
+        std::sort(list.rbegin(), list.rend());
+        std::printf("  col %s:", pose == &truth ? "truth" : "found");
+        for (int i = 0; i < 8; ++i) {
+          const auto [p, q] = list[i].second;
+          std::printf(" %d(j%d l%d)-%d(j%d l%d) %.4f", p, posed[p].joint, posed[p].label, q,
+                      posed[q].joint, posed[q].label, list[i].first);
+        }
+        std::printf("\n");
+      }
+    }
+    {
+      // The start convergence_test.cc uses for this pose: one random(99) stream per
+      // list of poses there, consumed in the list's order.
+      const std::vector<std::string> ten = {"open",    "relaxed", "count_3", "tiger_grasp",
+                                            "count_2", "count_4", "count_5", "pinch",
+                                            "point",   "v_sign"};
+      const std::vector<std::string> curled = {"fist", "count_1"};
+      size_t skip = std::find(ten.begin(), ten.end(), name) - ten.begin();
+      if (skip == ten.size()) skip = std::find(curled.begin(), curled.end(), name) - curled.begin();
+      std::mt19937_64 random(99);
+      const auto sign = [&random] { return (random() & 1) ? 1.0 : -1.0; };
+      const auto uniform = [&random] { return (random() >> 11) * (1.0 / 9007199254740992.0); };
+      Pose start;
+      for (size_t k = 0; k <= skip; ++k) {
+        start = truth;
+        for (int dof = 0; dof < 3; ++dof) start[dof] += sign() * 20.0 / std::sqrt(3.0);
+        for (int dof = kThumbCmcFlex; dof < kNumDofs; ++dof) {
+          start[dof] += sign() * (10.0 + 10.0 * uniform()) * M_PI / 180.0;
+        }
+      }
+      const double after = error(MaximizeEnergy(energy, start, config).pose);
+      std::printf(" test %5.2f->%5.2f |", error(start), after);
+      test_passed += after < 8.0;
+    }
+    for (int seed = 0; seed < seeds; ++seed) {
+      std::mt19937_64 random(99 + 1000 * seed + 17 * pose_index);
+      const auto sign = [&random] { return (random() & 1) ? 1.0 : -1.0; };
+      const auto uniform = [&random] { return (random() >> 11) * (1.0 / 9007199254740992.0); };
+      Pose start = truth;
+      for (int dof = 0; dof < 3; ++dof) start[dof] += sign() * 20.0 / std::sqrt(3.0);
+      for (int dof = kThumbCmcFlex; dof < kNumDofs; ++dof) {
+        start[dof] += sign() * (10.0 + 10.0 * uniform()) * M_PI / 180.0;
+      }
+      const OptimizerResult result = MaximizeEnergy(energy, start, config);
+      const double after = error(result.pose);
+      std::printf(" s%d %5.2f->%5.2f (E %.4f)", seed, error(start), after, result.energy);
+      converged += after < 8.0;
+      total_error += after;
+      ++runs;
+    }
+    std::printf("\n");
+  }
+  std::printf("converged %d of %d, mean error %.2f mm; test starts %d of 12\n", converged, runs,
+              total_error / runs, test_passed);
+}
+
+// The cost of one evaluation (value and gradient) on the fist's depth, paper energy
+// against the anatomical one (BM_EnergyGradient/anatomical measures the open hand).
+TEST(ConvergenceSweep, DISABLED_EvaluationCost) {
+  const sim::HandRig rig =
+      sim::BuildRig(sim::GenerateHandMesh(sim::HandShape(), sim::Side::kRight), sim::Side::kRight);
+  sim::SimulatedCamera camera(rig, sim::CameraIntrinsics(),
+                              sim::LoadSensorProfile("senz3d").parameters, /*seed=*/21);
+  sim::SceneState scene;
+  scene.hand_pose = *sim::FindNamedPose("fist");
+  scene.hand_pose.dofs[1] = 50.0;
+  scene.hand_pose.dofs[2] = 400.0;
+  sim::CapturedFrame frame;
+  camera.Capture(scene, 0, 0.0, &frame);
+  const auto image = ComputeDepthGaussians(frame.sensor.depth, DepthGaussiansConfig()).gaussians;
+  Pose pose;
+  for (int dof = 0; dof < kNumDofs; ++dof) pose[dof] = scene.hand_pose.dofs[dof];
+  for (int improved = 0; improved < 2; ++improved) {
+    const EnergySettings settings = improved ? AnatomicalEnergy() : PaperEnergy();
+    Energy energy(DefaultHandModel(), CameraIntrinsics(), std::make_shared<DepthSimilarityFactor>(),
+                  settings.weights, 12.0, settings.options);
+    energy.SetImage(image);
+    for (int with_gradient = 0; with_gradient < 2; ++with_gradient) {
+      PoseGradient gradient;
+      const int n = 2000;
+      double sink = 0.0;
+      const auto begin = std::chrono::steady_clock::now();
+      for (int i = 0; i < n; ++i) {
+        pose[kIndexMcpFlex] += 1e-6;
+        sink += energy.Evaluate(pose, with_gradient ? &gradient : nullptr);
+      }
+      const double us =
+          std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - begin)
+              .count() /
+          n;
+      std::printf("%s energy, %s: %.1f us per evaluation (%zu image Gaussians; %g)\n",
+                  improved ? "anatomical" : "paper", with_gradient ? "value+gradient" : "value", us,
+                  image.size(), sink);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace handloop::tracker
