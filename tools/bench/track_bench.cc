@@ -8,6 +8,8 @@
 //     (frames per second), `pairs` (Gaussian pairs per frame), `quads` (image
 //     Gaussians per frame), `lost` (share of frames lost; 0 expected), `preprocess_us`
 //     and `optimize_us` (the tracker's own stage timings, per frame).
+//   .../anatomical: the same with the AnatomicalEnergy() settings.
+//   .../min_quad2: the same with min_quad_size 2 (no single-pixel quads).
 #include <benchmark/benchmark.h>
 
 #include "sim/simulated_camera.h"
@@ -34,14 +36,17 @@ const std::vector<cv::Mat>& CycleFrames() {
   return frames;
 }
 
-void TrackDepthOnly(benchmark::State& state, int particles) {
+void TrackDepthOnly(benchmark::State& state, int particles, bool anatomical, int min_quad_size) {
   const std::vector<cv::Mat>& frames = CycleFrames();
   tracker::TrackerConfig config;
   config.particles.count = particles;
   config.optimizer.iterations = 10;
   config.threads = 1;
-  if (getenv("CUT")) config.exponent_cutoff = atof(getenv("CUT"));
-  if (getenv("MINQ")) config.depth.min_quad_size = atoi(getenv("MINQ"));
+  if (anatomical) {
+    config.weights = tracker::AnatomicalEnergy().weights;
+    config.energy_options = tracker::AnatomicalEnergy().options;
+  }
+  config.depth.min_quad_size = min_quad_size;
   tracker::Tracker tracker(tracker::CameraIntrinsics(), config);
   tracker.Track(frames[0], 0.0);
   size_t frame = 1;
@@ -68,10 +73,16 @@ void TrackDepthOnly(benchmark::State& state, int particles) {
 }
 
 const bool kRegistered = [] {
-  benchmark::RegisterBenchmark("BM_TrackDepthOnly/1particle", TrackDepthOnly, 1)
-      ->Unit(benchmark::kMicrosecond);
-  benchmark::RegisterBenchmark("BM_TrackDepthOnly/2particles", TrackDepthOnly, 2)
-      ->Unit(benchmark::kMicrosecond);
+  const auto add = [](const char* name, int particles, bool anatomical, int min_quad_size) {
+    benchmark::RegisterBenchmark(name, TrackDepthOnly, particles, anatomical, min_quad_size)
+        ->Unit(benchmark::kMicrosecond);
+  };
+  add("BM_TrackDepthOnly/1particle", 1, false, 1);
+  add("BM_TrackDepthOnly/2particles", 2, false, 1);
+  add("BM_TrackDepthOnly/1particle/anatomical", 1, true, 1);
+  add("BM_TrackDepthOnly/2particles/anatomical", 2, true, 1);
+  add("BM_TrackDepthOnly/1particle/min_quad2", 1, false, 2);
+  add("BM_TrackDepthOnly/2particles/min_quad2", 2, false, 2);
   return true;
 }();
 
