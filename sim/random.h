@@ -19,6 +19,8 @@ enum class RandomStream : std::uint32_t {
   kSensorEdgeJitter = 3,      // lateral edge jitter, per edge pixel
   kSensorFixedPattern = 4,    // fixed-pattern offset, per pixel (frame ignored)
   kSensorFrameEvents = 5,     // frame drops, timestamp jitter, invalid bursts, per frame
+  kMotionRandomWalk = 6,      // scenario random walks: frame = knot, index = DOF, sub = walk
+  kCameraPath = 7,            // egocentric camera yaw drift: frame = knot
 };
 
 // 128 random bits of (seed, stream, frame, index, sub_index).

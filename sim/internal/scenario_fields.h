@@ -1,0 +1,62 @@
+// Pieces of the scenario parser (sim/scenario_parser.cc) shared by its files.
+#ifndef HANDLOOP_SIM_INTERNAL_SCENARIO_FIELDS_H_
+#define HANDLOOP_SIM_INTERNAL_SCENARIO_FIELDS_H_
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sim/input_error.h"
+#include "sim/internal/yaml_fields.h"
+#include "sim/scenario.h"
+
+namespace handloop::sim::internal {
+
+inline constexpr double kDeg = M_PI / 180.0;
+inline constexpr double kMaxTimeS = 1e5;
+inline constexpr double kMaxLengthMm = 1e5;
+
+inline bool IsWord(const std::string& text, bool allow_dot) {
+  if (text.empty()) return false;
+  return std::all_of(text.begin(), text.end(), [allow_dot](char c) {
+    return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || (allow_dot && c == '.');
+  });
+}
+
+inline SourceLocation Where(const YamlField& field) { return {field.file(), field.line()}; }
+
+// Runs a check of another module and puts the field's location in front of its message.
+template <typename F>
+void AtField(const YamlField& field, F&& call) {
+  try {
+    call();
+  } catch (const InputError& error) {
+    field.Fail(error.what());
+  }
+}
+
+// A list, or one map standing for a list of one.
+inline std::vector<YamlField> ListOrOne(const YamlField& field) {
+  if (field.IsMap()) return {field};
+  return field.Items();
+}
+
+// What parts of the file need from the top level.
+struct ScenarioContext {
+  std::uint64_t seed = 1;
+  double duration_s = 0.0;
+};
+
+// start_s (default 0), end_s (default the scenario's end) and, when ramp_s is given,
+// the ramp (its value on entry is the default, shortened to half the window).
+void ParseWindow(const YamlField& field, const ScenarioContext& context, double* start_s,
+                 double* end_s, double* ramp_s);
+
+// The `motion` map.
+void ParseMotion(const YamlField& field, const ScenarioContext& context, ScenarioMotion* motion);
+
+}  // namespace handloop::sim::internal
+
+#endif  // HANDLOOP_SIM_INTERNAL_SCENARIO_FIELDS_H_
