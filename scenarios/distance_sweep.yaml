@@ -1,0 +1,24 @@
+# The hand sweeps the working volume in depth: 400 to 150 to 600 mm and back.
+name: distance_sweep
+description: >-
+  The relaxed hand, palm to the camera, moves in to 150 mm (near saturation, the hand
+  overfilling the view), out to 600 mm (the far end of the tracker's volume, the hand
+  about 70 pixels tall) and back to 400 mm: tests scale changes and both ends of the
+  150-600 mm working volume.
+seed: 120
+fps: 60
+duration_s: 4
+hand: {mesh: default, side: right}
+camera: {intrinsics: senz3d, path: static}
+scene:
+  planes: [{distance_mm: 750}]
+motion:
+  keyframes:
+    - {t: 0.2, pose: relaxed, position_mm: [0, 40, 400], rotation_deg: [0, 0, 0]}
+    - {t: 1.2, position_mm: [0, 40, 150]}
+    - {t: 2.0, position_mm: [0, 40, 400]}
+    - {t: 2.9, position_mm: [0, 40, 600]}
+    - {t: 3.8, position_mm: [0, 40, 400]}
+  oscillate:
+    - {dofs: [index, middle], amplitude_deg: 12, frequency_hz: 0.8, start_s: 0.2}
+expect: pass

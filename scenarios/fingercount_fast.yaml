@@ -1,0 +1,33 @@
+# Dexter1 fingercount analog, fast: counting one to five on the fingers and back, twice.
+name: fingercount_fast
+description: >-
+  Counts 1-2-3-4-5-4-3-2-1 twice on the fingers, a finger extending or curling every
+  0.16 s, palm to the camera: tests single fingers flicking next to curled ones and the
+  thumb unfolding from across the palm.
+seed: 104
+fps: 60
+duration_s: 3
+hand: {mesh: default, side: right}
+camera: {intrinsics: senz3d, path: static}
+scene:
+  planes: [{distance_mm: 750}]
+motion:
+  keyframes:
+    - {t: 0.2, pose: count_1, position_mm: [0, 60, 400], rotation_deg: [0, 0, 0]}
+    - {t: 0.36, pose: count_2}
+    - {t: 0.52, pose: count_3}
+    - {t: 0.68, pose: count_4}
+    - {t: 0.84, pose: count_5}
+    - {t: 1.0, pose: count_4}
+    - {t: 1.16, pose: count_3}
+    - {t: 1.32, pose: count_2}
+    - {t: 1.48, pose: count_1}
+    - {t: 1.64, pose: count_2}
+    - {t: 1.8, pose: count_3}
+    - {t: 1.96, pose: count_4}
+    - {t: 2.12, pose: count_5}
+    - {t: 2.28, pose: count_4}
+    - {t: 2.44, pose: count_3}
+    - {t: 2.6, pose: count_2}
+    - {t: 2.76, pose: count_1}
+expect: pass

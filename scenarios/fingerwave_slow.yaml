@@ -1,0 +1,30 @@
+# Dexter1 fingerwave analog, slow: a flexion wave running from index to pinky.
+name: fingerwave_slow
+description: >-
+  Each finger curls and straightens at 0.8 Hz, a quarter cycle after its neighbour
+  (index first, pinky last), palm to the camera: tests neighbouring fingers in
+  different poses at once, a wave the tracker must not average away.
+seed: 105
+fps: 60
+duration_s: 3
+hand: {mesh: default, side: right}
+camera: {intrinsics: senz3d, path: static}
+scene:
+  planes: [{distance_mm: 750}]
+motion:
+  keyframes:
+    # Fingers half curled; each oscillation swings a finger between straight and curled.
+    - t: 0
+      pose: open
+      position_mm: [0, 60, 400]
+      rotation_deg: [0, 0, 0]
+      dofs: {index_mcp_flex: 35, index_pip_flex: 40, index_dip_flex: 30,
+             middle_mcp_flex: 35, middle_pip_flex: 40, middle_dip_flex: 30,
+             ring_mcp_flex: 35, ring_pip_flex: 40, ring_dip_flex: 30,
+             pinky_mcp_flex: 35, pinky_pip_flex: 40, pinky_dip_flex: 30}
+  oscillate:
+    - {dofs: [index_mcp_flex, index_pip_flex, index_dip_flex], amplitude_deg: 32, frequency_hz: 0.8, phase_deg: 0, start_s: 0.2, ramp_s: 0.3}
+    - {dofs: [middle_mcp_flex, middle_pip_flex, middle_dip_flex], amplitude_deg: 32, frequency_hz: 0.8, phase_deg: -90, start_s: 0.2, ramp_s: 0.3}
+    - {dofs: [ring_mcp_flex, ring_pip_flex, ring_dip_flex], amplitude_deg: 32, frequency_hz: 0.8, phase_deg: -180, start_s: 0.2, ramp_s: 0.3}
+    - {dofs: [pinky_mcp_flex, pinky_pip_flex, pinky_dip_flex], amplitude_deg: 32, frequency_hz: 0.8, phase_deg: -270, start_s: 0.2, ramp_s: 0.3}
+expect: pass

@@ -1,0 +1,27 @@
+# A large hand, the tracker fitting its hand model to the user.
+name: large_hand
+description: >-
+  A large right hand (205 mm long, 96 mm across the knuckles, fingers 1.12 as thick,
+  the shape of meshes/hand_large_right.glb) opens, closes, pinches and counts, with
+  per-user hand fitting on: tests that the fit grows the model and the tracker does
+  not squeeze the average model into the bigger hand.
+seed: 122
+fps: 60
+duration_s: 3
+hand:
+  mesh: default
+  side: right
+  shape: {length_mm: 205, palm_width_mm: 96, finger_thickness: 1.12}
+camera: {intrinsics: senz3d, path: static}
+scene:
+  planes: [{distance_mm: 750}]
+motion:
+  keyframes:
+    - {t: 0.3, pose: open, position_mm: [0, 70, 430], rotation_deg: [0, 0, 0]}
+    - {t: 0.9, pose: relaxed}
+    - {t: 1.5, pose: pinch}
+    - {t: 2.1, pose: count_2}
+    - {t: 2.8, pose: open}
+tracker:
+  fit_hand_shape: true
+expect: pass

@@ -1,0 +1,26 @@
+# An object passes between the camera and the hand.
+name: occlusion_object
+description: >-
+  A ball (45 mm radius) crosses in front of the slowly flexing hand, 150 mm nearer the
+  camera, hiding the palm and most fingers for about a quarter of a second: tests that
+  the tracker neither fits the hand to the ball (it is the nearest blob) nor loses the
+  hand for good, and how fast it recovers.
+seed: 116
+fps: 60
+duration_s: 3.5
+hand: {mesh: default, side: right}
+camera: {intrinsics: senz3d, path: static}
+scene:
+  planes: [{distance_mm: 750}]
+  occluders:
+    - shape: sphere
+      radius_mm: 45
+      path: {from_mm: [-260, -20, 250], to_mm: [260, -20, 250], start_s: 0.9, end_s: 2.5, ease: linear}
+motion:
+  keyframes:
+    - {t: 0.2, pose: open, position_mm: [0, 60, 400], rotation_deg: [0, 0, 0]}
+    - {t: 1.0, pose: relaxed}
+    - {t: 1.8, pose: pinch}
+    - {t: 2.6, pose: relaxed}
+    - {t: 3.4, pose: open}
+expect: pass

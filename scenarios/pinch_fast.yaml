@@ -1,0 +1,37 @@
+# Dexter1 pinch analog, fast: thumb and index pinch and let go, quickly.
+name: pinch_fast
+description: >-
+  Thumb and index tips snap together in a pinch and apart again every 0.26 s, the hand
+  slightly turned so the pinch is seen from the thumb side: tests two fingertips in
+  contact at speed.
+seed: 110
+fps: 60
+duration_s: 3
+hand: {mesh: default, side: right}
+camera: {intrinsics: senz3d, path: static}
+scene:
+  planes: [{distance_mm: 750}]
+motion:
+  keyframes:
+    - {t: 0.2, pose: open, position_mm: [0, 60, 400], rotation_deg: [0, 20, 0]}
+    - {t: 0.33, pose: pinch}
+    - {t: 0.46, pose: open}
+    - {t: 0.59, pose: pinch}
+    - {t: 0.72, pose: open}
+    - {t: 0.85, pose: pinch}
+    - {t: 0.98, pose: open}
+    - {t: 1.11, pose: pinch}
+    - {t: 1.24, pose: open}
+    - {t: 1.37, pose: pinch}
+    - {t: 1.5, pose: open}
+    - {t: 1.63, pose: pinch}
+    - {t: 1.76, pose: open}
+    - {t: 1.89, pose: pinch}
+    - {t: 2.02, pose: open}
+    - {t: 2.15, pose: pinch}
+    - {t: 2.28, pose: open}
+    - {t: 2.41, pose: pinch}
+    - {t: 2.54, pose: open}
+    - {t: 2.67, pose: pinch}
+    - {t: 2.8, pose: open}
+expect: pass

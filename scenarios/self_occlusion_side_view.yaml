@@ -1,0 +1,22 @@
+# The hand seen from the side, little finger nearest: the fingers hide one another.
+name: self_occlusion_side_view
+description: >-
+  The hand is turned 75 degrees so the camera sees it edge-on from the little-finger
+  side, and makes a fist, points, shows a V and opens again: tests self-occlusion,
+  each finger hiding the ones behind it, poses the depth alone leaves ambiguous.
+seed: 117
+fps: 60
+duration_s: 3.4
+hand: {mesh: default, side: right}
+camera: {intrinsics: senz3d, path: static}
+scene:
+  planes: [{distance_mm: 750}]
+motion:
+  keyframes:
+    - {t: 0.2, pose: open, position_mm: [0, 60, 400], rotation_deg: [0, -75, 0]}
+    - {t: 0.8, pose: fist}
+    - {t: 1.4, pose: point}
+    - {t: 2.0, pose: v_sign}
+    - {t: 2.6, pose: relaxed, rotation_deg: [0, -65, 0]}
+    - {t: 3.2, pose: open, rotation_deg: [0, -75, 0]}
+expect: pass

@@ -1,0 +1,27 @@
+# A small hand (child or small adult), the tracker fitting its hand model to the user.
+name: small_hand
+description: >-
+  A small right hand (160 mm long, 74 mm across the knuckles, fingers 0.88 as thick,
+  the shape of meshes/hand_small_right.glb) opens, closes, pinches and counts, with
+  per-user hand fitting on: tests that the fit shrinks the model and the tracker keeps
+  the fingertips despite the smaller fingers.
+seed: 121
+fps: 60
+duration_s: 3
+hand:
+  mesh: default
+  side: right
+  shape: {length_mm: 160, palm_width_mm: 74, finger_thickness: 0.88}
+camera: {intrinsics: senz3d, path: static}
+scene:
+  planes: [{distance_mm: 750}]
+motion:
+  keyframes:
+    - {t: 0.3, pose: open, position_mm: [0, 50, 370], rotation_deg: [0, 0, 0]}
+    - {t: 0.9, pose: relaxed}
+    - {t: 1.5, pose: pinch}
+    - {t: 2.1, pose: count_2}
+    - {t: 2.8, pose: open}
+tracker:
+  fit_hand_shape: true
+expect: pass

@@ -1,0 +1,33 @@
+# Dexter1 tigergrasp analog, fast: the hand snaps into a claw and open again.
+name: tigergrasp_fast
+description: >-
+  The open hand snaps into a claw (knuckles and middle joints bent, fingertips pointing
+  at the camera) and opens again every 0.34 s: tests fingertips seen end-on and
+  foreshortened fingers, at speed.
+seed: 114
+fps: 60
+duration_s: 3
+hand: {mesh: default, side: right}
+camera: {intrinsics: senz3d, path: static}
+scene:
+  planes: [{distance_mm: 750}]
+motion:
+  keyframes:
+    - {t: 0.2, pose: open, position_mm: [0, 60, 400], rotation_deg: [0, 0, 0]}
+    - {t: 0.37, pose: tiger_grasp}
+    - {t: 0.54, pose: open}
+    - {t: 0.71, pose: tiger_grasp}
+    - {t: 0.88, pose: open}
+    - {t: 1.05, pose: tiger_grasp}
+    - {t: 1.22, pose: open}
+    - {t: 1.39, pose: tiger_grasp}
+    - {t: 1.56, pose: open}
+    - {t: 1.73, pose: tiger_grasp}
+    - {t: 1.9, pose: open}
+    - {t: 2.07, pose: tiger_grasp}
+    - {t: 2.24, pose: open}
+    - {t: 2.41, pose: tiger_grasp}
+    - {t: 2.58, pose: open}
+    - {t: 2.75, pose: tiger_grasp}
+    - {t: 2.92, pose: open}
+expect: pass
