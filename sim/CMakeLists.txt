@@ -17,6 +17,22 @@ configure_file(internal/sensor_profile_data.cc.in
   ${CMAKE_CURRENT_BINARY_DIR}/sensor_profile_data.cc @ONLY)
 list(APPEND sim_sources ${CMAKE_CURRENT_BINARY_DIR}/sensor_profile_data.cc)
 
+# What report.json says about the build: the commit at configure time (re-run cmake
+# to refresh it), the compiler and the flags. Only this one file depends on them.
+execute_process(COMMAND git -C ${PROJECT_SOURCE_DIR} rev-parse HEAD
+  OUTPUT_VARIABLE HANDLOOP_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
+  RESULT_VARIABLE git_result ERROR_QUIET)
+if(NOT git_result EQUAL 0)
+  set(HANDLOOP_GIT_COMMIT "")
+endif()
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
+get_directory_property(directory_options COMPILE_OPTIONS)
+string(JOIN " " HANDLOOP_COMPILE_FLAGS ${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}}
+  ${directory_options})
+string(STRIP "${HANDLOOP_COMPILE_FLAGS}" HANDLOOP_COMPILE_FLAGS)
+configure_file(internal/build_info.cc.in ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc @ONLY)
+list(APPEND sim_sources ${CMAKE_CURRENT_BINARY_DIR}/build_info.cc)
+
 add_library(handloop_sim ${sim_sources})
 add_library(handloop::sim ALIAS handloop_sim)
 set_target_properties(handloop_sim PROPERTIES EXPORT_NAME sim OUTPUT_NAME handloop_sim)

@@ -24,8 +24,16 @@ if(tracker_test_sources)
   gtest_discover_tests(tracker_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 endif()
 
+# The real tracker behind the harness (tools/adapter), run in the closed loop.
+file(GLOB tools_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/adapter/*_test.cc)
+add_executable(tools_test ${tools_test_sources})
+target_include_directories(tools_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(tools_test PRIVATE handloop_tracker_adapter GTest::gtest_main GTest::gmock)
+gtest_discover_tests(tools_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
 # Tests that run the handloop program itself.
 add_executable(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/run_command_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/staged_directory_test.cc
   ${PROJECT_SOURCE_DIR}/tools/cli/staged_directory.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/meshes/committed_meshes_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_hands.cc)

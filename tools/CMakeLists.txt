@@ -1,6 +1,12 @@
+# The real tracker behind the harness's interface: tools -> sim, tracker (DESIGN.md).
+file(GLOB adapter_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/adapter/*.cc)
+add_library(handloop_tracker_adapter STATIC ${adapter_sources})
+target_include_directories(handloop_tracker_adapter PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(handloop_tracker_adapter PUBLIC handloop_sim handloop_tracker)
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(handloop ${cli_sources})
-target_link_libraries(handloop PRIVATE handloop_sim CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(handloop PRIVATE handloop_sim handloop_tracker_adapter CLI11::CLI11 nlohmann_json::nlohmann_json
   opencv_imgproc opencv_imgcodecs)
 target_include_directories(handloop PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(handloop PRIVATE

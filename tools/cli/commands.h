@@ -23,6 +23,7 @@ struct Command {
 Command AddMeshCommand(CLI::App& parent);
 Command AddRenderCommand(CLI::App& parent);
 Command AddDemoCommand(CLI::App& parent);
+Command AddRunCommand(CLI::App& parent);
 
 }  // namespace handloop::cli
 

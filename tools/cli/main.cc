@@ -9,12 +9,13 @@ int main(int argc, char** argv) {
   using namespace handloop::cli;
   CLI::App app{
       "handloop: renders posed hand meshes as a time-of-flight depth camera would see them,\n"
+      "runs the tracker on them in a closed loop and scores it against the ground truth,\n"
       "for regression tests and training data of a depth hand tracker.\n"
       "Exit codes: 0 ok, 1 a check failed, 2 bad input or usage."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "handloop 0.1.0");
   const std::vector<Command> commands = {AddMeshCommand(app), AddRenderCommand(app),
-                                         AddDemoCommand(app)};
+                                         AddDemoCommand(app), AddRunCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {
