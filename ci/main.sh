@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
-# The main job: installs dependencies, builds, and renders the demo into out/demo.
+# The main job: installs dependencies, builds, renders the demo into out/demo and runs
+# the regression suite over scenarios/ into out/report (report.json, frames/, junit.xml).
+# Exits 1 if a scenario's verdict is not as it expects.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash ci/setup.sh
 bash ci/build.sh
 ./build/tools/handloop demo --out out/demo --overwrite
 echo "main: the demo frames are in out/demo (preview/ for a person, depth/ and labels/ for programs)"
+./build/tools/handloop suite scenarios/ --report out/report --junit out/report/junit.xml \
+  --threads "$(nproc)" --overwrite
+echo "main: the suite's report is out/report/report.json (JUnit: out/report/junit.xml)"

@@ -9,4 +9,6 @@ cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDLO
 cmake --build build-sanitize --parallel "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir build-sanitize --output-on-failure --parallel "$(nproc)"
+# Unit tests only: the scenario tests (label scenario) are far too slow under ASan
+# and are not even registered in a sanitizer build.
+ctest --test-dir build-sanitize -L unit --output-on-failure --parallel "$(nproc)"

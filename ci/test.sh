@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs dependencies, builds, and runs every test (CTest; GoogleTest underneath).
+# Installs dependencies, builds, and runs every test (CTest; GoogleTest underneath):
+# labels unit, integration and scenario (each scenarios/*.yaml through handloop run).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash ci/setup.sh

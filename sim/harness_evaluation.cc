@@ -46,8 +46,9 @@ std::vector<CriterionResult> EvaluateCriteria(const Scenario& scenario,
     result.min = criterion.min;
     result.max = criterion.max;
     result.where = criterion.where;
-    result.optional =
-        criterion.optional || IsWallClockMetric(criterion.metric) || clock == ClockMode::kRealtime;
+    // Unset: wall-clock metrics are optional, others gate. A realtime run never gates.
+    result.optional = criterion.optional.value_or(IsWallClockMetric(criterion.metric)) ||
+                      clock == ClockMode::kRealtime;
     const auto found = metrics.values.find(criterion.metric);
     result.value = found == metrics.values.end() ? std::nan("") : found->second;
     result.passed = std::isfinite(result.value) &&

@@ -1,10 +1,12 @@
 // A scenario's verdict: its criteria evaluated on its metrics (sim/harness_metrics.h).
 //
 // A criterion {metric, min, max, optional} passes when the metric's value is a number
-// within [min, max]; NaN (a statistic without samples) fails. Criteria on wall-clock
+// within [min, max]; NaN (a statistic without samples) fails. A criterion is optional
+// (reported, never failing) as its `optional` says; unset, criteria on wall-clock
 // metrics (IsWallClockMetric: tracker_ms_*, stage_ms_*, latency_ms_*,
-// frames_dropped_busy) and every criterion of a realtime run are optional: reported,
-// never failing, since shared machines are noisy. A scenario has `passed` when every
+// frames_dropped_busy) are optional, since shared machines are noisy, and all others
+// gate; an explicit `optional: false` makes a wall-clock criterion gate. Every
+// criterion of a realtime run is optional. A scenario has `passed` when every
 // non-optional criterion passes, and is `as_expected` when that matches its `expect`
 // (an `expect: fail` scenario is as expected when it does not pass).
 #ifndef HANDLOOP_SIM_HARNESS_EVALUATION_H_
@@ -26,7 +28,7 @@ struct CriterionResult {
   std::optional<double> max;
   double value = 0.0;
   bool passed = false;
-  bool optional = false;  // as evaluated (wall-clock and realtime criteria are)
+  bool optional = false;  // as evaluated (EvaluateCriteria)
   SourceLocation where;
 };
 

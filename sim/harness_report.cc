@@ -114,26 +114,29 @@ std::string ReportJson(const std::vector<ScenarioResult>& results, const ReportC
     as_expected += result.as_expected ? 1 : 0;
     if (!result.as_expected) unexpected.push_back(result.name);
   }
-  const json report = {{"schema_version", kReportSchemaVersion},
-                       {"tool", "handloop"},
-                       {"command", context.command},
-                       {"mode", ClockModeName(context.clock)},
-                       {"threads", context.threads},
-                       {"tracker_overrides", context.tracker_overrides},
-                       {"build",
-                        {{"git_commit", build.git_commit},
-                         {"compiler", build.compiler},
-                         {"flags", build.flags},
-                         {"build_type", build.build_type}}},
-                       {"machine", {{"cores", machine.cores}, {"cpu_model", machine.cpu_model}}},
-                       {"scenarios", scenarios},
-                       {"summary",
-                        {{"scenarios", results.size()},
-                         {"passed", passed},
-                         {"as_expected", as_expected},
-                         {"unexpected", unexpected},
-                         {"all_as_expected", unexpected.empty()},
-                         {"wall_s", context.wall_s}}}};
+  json report = {{"schema_version", kReportSchemaVersion},
+                 {"tool", "handloop"},
+                 {"command", context.command},
+                 {"mode", ClockModeName(context.clock)},
+                 {"threads", context.threads},
+                 {"tracker_overrides", context.tracker_overrides},
+                 {"build",
+                  {{"git_commit", build.git_commit},
+                   {"compiler", build.compiler},
+                   {"flags", build.flags},
+                   {"build_type", build.build_type}}},
+                 {"machine", {{"cores", machine.cores}, {"cpu_model", machine.cpu_model}}},
+                 {"scenarios", scenarios},
+                 {"summary",
+                  {{"scenarios", results.size()},
+                   {"passed", passed},
+                   {"as_expected", as_expected},
+                   {"unexpected", unexpected},
+                   {"all_as_expected", unexpected.empty()},
+                   {"wall_s", context.wall_s}}}};
+  if (context.shard_count > 0) {
+    report["shard"] = {{"index", context.shard_index}, {"count", context.shard_count}};
+  }
   return report.dump(2) + "\n";
 }
 

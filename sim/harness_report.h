@@ -34,9 +34,13 @@ struct ReportContext {
   int threads = 1;
   std::vector<std::string> tracker_overrides;  // from the command line
   double wall_s = 0.0;
+  // handloop suite --shard K/N: written as "shard": {"index": K, "count": N}; 0 = none.
+  int shard_index = 0;
+  int shard_count = 0;
 };
 
 // report.json's text: schema_version, tool, mode, threads, tracker_overrides, build,
+// shard (only when sharded),
 // machine, scenarios (name, file, expect, passed, as_expected, frames, tracker,
 // metrics, criteria, wall_s) and summary (scenarios, passed, as_expected, unexpected,
 // all_as_expected, wall_s). Non-finite numbers are null.

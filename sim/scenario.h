@@ -149,7 +149,9 @@ struct Criterion {
   std::string metric;  // [a-z0-9_.]+; the harness checks it names a metric
   std::optional<double> min;
   std::optional<double> max;
-  bool optional = false;  // reported, never failing the scenario
+  // true: reported, never failing the scenario; false: gates. Unset: the harness
+  // decides (wall-clock metrics optional, every other metric gating).
+  std::optional<bool> optional;
   SourceLocation where;
 };
 

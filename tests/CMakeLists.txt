@@ -34,6 +34,7 @@ gtest_discover_tests(tools_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 # Tests that run the handloop program itself.
 add_executable(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/run_command_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/suite_command_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/staged_directory_test.cc
   ${PROJECT_SOURCE_DIR}/tools/cli/staged_directory.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/meshes/committed_meshes_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_hands.cc)
@@ -44,6 +45,21 @@ target_compile_definitions(cli_test PRIVATE HANDLOOP_CLI="$<TARGET_FILE:handloop
   HANDLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test handloop)
 gtest_discover_tests(cli_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The scenario library: one CTest test per scenarios/*.yaml (label `scenario`), each
+# `handloop run FILE --report BUILD/scenario_reports/NAME`; it fails when the verdict
+# is not as the scenario expects. `ctest -L unit` leaves them out. Not in a sanitizer
+# build: the closed loop is far too slow under AddressSanitizer.
+if(NOT HANDLOOP_SANITIZE)
+  file(GLOB scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/*.yaml)
+  foreach(scenario_file IN LISTS scenario_files)
+    get_filename_component(scenario_name ${scenario_file} NAME_WE)
+    add_test(NAME scenario.${scenario_name}
+      COMMAND handloop run ${scenario_file}
+        --report ${PROJECT_BINARY_DIR}/scenario_reports/${scenario_name} --overwrite)
+    set_tests_properties(scenario.${scenario_name} PROPERTIES LABELS scenario TIMEOUT 300)
+  endforeach()
+endif()
 
 # find_package(handloop) from an installed tree, in a project of its own. Not in a
 # sanitizer build: the consumer is built without the sanitizer runtime.

@@ -136,6 +136,26 @@ TEST(HarnessTest, WallClockCriteriaAreReportedButNeverGate) {
   EXPECT_TRUE(result.passed);
 }
 
+// optional unset: the harness decides (wall clock optional); explicit false gates a
+// wall-clock criterion, explicit true makes an accuracy one optional.
+TEST(HarnessTest, ExplicitOptionalFalseMakesAWallClockCriterionGate) {
+  const Scenario scenario =
+      ParseScenario(ShortScenario("  - {metric: tracker_ms_max, max: -1, optional: false}\n"
+                                  "  - {metric: tip_error_mm_max, max: -1, optional: true}\n"
+                                  "  - {metric: latency_ms_max, max: -1}\n"),
+                    "short.yaml");
+  ASSERT_EQ(scenario.criteria[0].optional, false);
+  ASSERT_EQ(scenario.criteria[2].optional, std::nullopt);
+  const ScenarioResult result = Evaluate(scenario, Oracle);
+  EXPECT_FALSE(result.criteria[0].passed);
+  EXPECT_FALSE(result.criteria[0].optional);
+  EXPECT_TRUE(result.criteria[1].optional);
+  EXPECT_TRUE(result.criteria[2].optional);
+  EXPECT_FALSE(result.passed);
+  // A realtime run never gates, whatever the scenario says.
+  EXPECT_TRUE(EvaluateCriteria(scenario, result.metrics, ClockMode::kRealtime)[0].optional);
+}
+
 TEST(HarnessTest, UnknownMetricIsRefusedWithTheCriterionsFileAndLine) {
   for (const std::string metric :
        {"tip_error_mean", "pct_frames_tip_error_below_mm.21", "output_hash", "counters_total.quads",

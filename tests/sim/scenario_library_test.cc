@@ -22,6 +22,7 @@
 
 #include "sim/hand_pose.h"
 #include "sim/hand_rig.h"
+#include "sim/harness_metrics.h"
 #include "sim/input_error.h"
 #include "sim/mesh_generator.h"
 #include "sim/motion.h"
@@ -214,7 +215,9 @@ TEST(ScenarioLibraryTest, ScenariosExpectedToFailHaveCriteria) {
     if (scenario.expect_pass) continue;
     ++expecting_fail;
     EXPECT_FALSE(scenario.criteria.empty()) << name;
-    for (const Criterion& criterion : scenario.criteria) EXPECT_FALSE(criterion.optional) << name;
+    for (const Criterion& criterion : scenario.criteria) {
+      EXPECT_FALSE(criterion.optional.value_or(IsWallClockMetric(criterion.metric))) << name;
+    }
   }
   EXPECT_GE(expecting_fail, 1);
 }

@@ -122,9 +122,22 @@ TEST(ScenarioTest, CompleteExampleParsesEveryKey) {
   EXPECT_EQ(s.criteria[1].metric, "pct_frames_tip_error_below_mm.20");
   EXPECT_EQ(*s.criteria[1].min, 60.0);
   EXPECT_FALSE(s.criteria[1].max);
-  EXPECT_TRUE(s.criteria[2].optional);
+  EXPECT_EQ(s.criteria[2].optional, true);
+  EXPECT_EQ(s.criteria[0].optional, std::nullopt);  // unset: the harness decides
   EXPECT_THAT(s.criteria[0].where.Text(), HasSubstr("complete.yaml:70"));
   EXPECT_TRUE(s.expect_pass);
+}
+
+TEST(ScenarioTest, CriterionOptionalIsUnsetUnlessGiven) {
+  const Scenario s = ParseScenario(Minimal("criteria:\n"
+                                           "  tip_error_mm_mean: {max: 3}\n"
+                                           "  tracker_ms_p95: {max: 9, optional: false}\n"
+                                           "  frames_lost: {max: 1, optional: true}\n"),
+                                   "mem.yaml");
+  ASSERT_EQ(s.criteria.size(), 3u);
+  EXPECT_EQ(s.criteria[0].optional, std::nullopt);
+  EXPECT_EQ(s.criteria[1].optional, false);
+  EXPECT_EQ(s.criteria[2].optional, true);
 }
 
 TEST(ScenarioTest, SecondExampleAndDefaults) {

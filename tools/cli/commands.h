@@ -24,6 +24,8 @@ Command AddMeshCommand(CLI::App& parent);
 Command AddRenderCommand(CLI::App& parent);
 Command AddDemoCommand(CLI::App& parent);
 Command AddRunCommand(CLI::App& parent);
+Command AddSuiteCommand(CLI::App& parent);
+Command AddMergeCommand(CLI::App& parent);
 
 }  // namespace handloop::cli
 

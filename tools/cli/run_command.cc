@@ -1,5 +1,5 @@
 // handloop run: one scenario through the closed loop with the real tracker, scored
-// against its criteria; writes report.json and frames.jsonl (sim/HARNESS.md).
+// against its criteria; writes report.json, frames.jsonl and index.html (sim/HARNESS.md).
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -7,8 +7,10 @@
 #include <iostream>
 
 #include "sim/harness_evaluation.h"
+#include "sim/harness_html.h"
 #include "sim/harness_report.h"
 #include "sim/input_error.h"
+#include "sim/scenario_rig.h"
 #include "tools/adapter/tracker_adapter.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/staged_directory.h"
@@ -66,8 +68,8 @@ Command AddRunCommand(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "run",
       "Run one scenario through the closed loop (simulated camera -> tracker -> evaluator) "
-      "and write DIR/report.json and DIR/frames.jsonl. Exit 0 if the verdict is as the "
-      "scenario expects, 1 if not, 2 for bad input");
+      "and write DIR/report.json, DIR/frames.jsonl and DIR/index.html. Exit 0 if the verdict "
+      "is as the scenario expects, 1 if not, 2 for bad input");
   app->add_option("scenario", options->scenario, "Scenario file (YAML, scenarios/README.md)")
       ->required();
   app->add_option("--report", options->report, "Output directory")->required();
@@ -90,8 +92,16 @@ Command AddRunCommand(CLI::App& parent) {
             harness.threads = options->threads;
             harness.tracker_overrides = options->tracker;
             StagedDirectory output(options->report, options->overwrite);
+            const sim::TrackerFactory factory = adapter::RealTrackerFactory();
+            {
+              // Bad input (tracker keys, criteria) is refused before the hand is built.
+              const auto tracker = sim::MakeScenarioTracker(scenario, factory, harness);
+              sim::CheckCriteria(scenario, tracker->StageNames(), tracker->CounterNames());
+            }
+            // Kept for index.html, which re-simulates its snapshot frames.
+            const sim::HandRig rig = sim::BuildScenarioRig(scenario.hand);
             const sim::ScenarioResult result =
-                sim::EvaluateScenario(scenario, nullptr, adapter::RealTrackerFactory(), harness);
+                sim::EvaluateScenario(scenario, &rig, factory, harness);
             sim::ReportContext context;
             context.command = "run";
             context.clock = harness.clock;
@@ -101,6 +111,7 @@ Command AddRunCommand(CLI::App& parent) {
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             WriteText(output.path() / "report.json", sim::ReportJson({result}, context));
             WriteText(output.path() / "frames.jsonl", sim::FramesJsonl(result));
+            sim::WriteHtmlReport({{&result, &scenario, &rig}}, context, output.path());
             output.Commit();
             PrintSummary(result, options->report);
             return result.as_expected ? kExitOk : kExitCheckFailed;

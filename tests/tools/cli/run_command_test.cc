@@ -93,6 +93,7 @@ TEST_F(RunCommandTest, WritesTheReportAndExitsZeroWhenAsExpected) {
   EXPECT_EQ(scenario_report["passed"], true);
   EXPECT_EQ(scenario_report["as_expected"], true);
   EXPECT_EQ(scenario_report["frames"], 15);
+  EXPECT_THAT(ReadText(dir_ + "/out/index.html"), HasSubstr("cli_short"));
   const nlohmann::json& metrics = scenario_report["metrics"];
   for (const char* key :
        {"tip_error_mm_mean", "tip_error_mm_median", "tip_error_mm_max", "keypoint_error_mm_mean",
