@@ -1,7 +1,7 @@
 // handloop suite: many scenarios through the closed loop (sim/HARNESS.md, "Suites"):
 // every scenario is checked before any runs, they run on --threads workers, and the
-// results, ordered by scenario name, go to DIR/report.json, DIR/frames/NAME.jsonl and,
-// with --junit, a JUnit XML file.
+// results, ordered by scenario name, go to DIR/report.json, DIR/index.html,
+// DIR/frames/NAME.jsonl and, with --junit, a JUnit XML file.
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -15,9 +15,11 @@
 #include <thread>
 
 #include "sim/harness_evaluation.h"
+#include "sim/harness_html.h"
 #include "sim/harness_junit.h"
 #include "sim/harness_report.h"
 #include "sim/input_error.h"
+#include "sim/scenario_rig.h"
 #include "tools/adapter/tracker_adapter.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/staged_directory.h"
@@ -134,10 +136,14 @@ std::string ScenarioLine(const sim::ScenarioResult& result) {
 
 // Runs the scenarios on `workers` threads; results in the scenarios' order, each line
 // printed in that order as soon as it and all before it are done.
+// rigs gets each scenario's hand, kept for the report's snapshots.
 std::vector<sim::ScenarioResult> RunAll(const std::vector<sim::Scenario>& scenarios, int workers,
                                         const sim::TrackerFactory& factory,
-                                        const sim::HarnessOptions& options) {
+                                        const sim::HarnessOptions& options,
+                                        std::vector<std::unique_ptr<sim::HandRig>>* rigs) {
   std::vector<std::optional<sim::ScenarioResult>> results(scenarios.size());
+  rigs->clear();
+  rigs->resize(scenarios.size());
   std::atomic<size_t> next{0};
   std::atomic<bool> stop{false};
   std::mutex mutex;
@@ -148,7 +154,10 @@ std::vector<sim::ScenarioResult> RunAll(const std::vector<sim::Scenario>& scenar
       const size_t i = next++;
       if (i >= scenarios.size()) return;
       try {
-        sim::ScenarioResult result = sim::EvaluateScenario(scenarios[i], nullptr, factory, options);
+        auto rig = std::make_unique<sim::HandRig>(sim::BuildScenarioRig(scenarios[i].hand));
+        sim::ScenarioResult result =
+            sim::EvaluateScenario(scenarios[i], rig.get(), factory, options);
+        (*rigs)[i] = std::move(rig);
         std::lock_guard<std::mutex> lock(mutex);
         results[i] = std::move(result);
         while (printed < results.size() && results[printed]) {
@@ -198,8 +207,9 @@ Command AddSuiteCommand(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand(
       "suite",
       "Run every scenario of the given files and directories (each directory's *.yaml, "
-      "not recursive) through the closed loop; write DIR/report.json, DIR/frames/NAME.jsonl "
-      "and optionally JUnit XML. Exit 0 if every verdict is as its scenario expects, 1 if "
+      "not recursive) through the closed loop; write DIR/report.json, DIR/index.html, "
+      "DIR/frames/NAME.jsonl and optionally JUnit XML. Exit 0 if every verdict is as its scenario "
+      "expects, 1 if "
       "not, 2 for bad input (any bad scenario refuses the whole suite before it runs)");
   app->add_option("paths", options->paths, "Scenario files and directories")->required();
   app->add_option("--report", options->report, "Output directory")->required();
@@ -249,8 +259,9 @@ Command AddSuiteCommand(CLI::App& parent) {
                   << (shard.count ? " (shard " + options->shard + ")" : "") << " on " << workers
                   << " worker" << (workers == 1 ? "" : "s") << " x " << harness.threads << " thread"
                   << (harness.threads == 1 ? "" : "s") << std::endl;
+        std::vector<std::unique_ptr<sim::HandRig>> rigs;
         const std::vector<sim::ScenarioResult> results =
-            RunAll(selected, workers, factory, harness);
+            RunAll(selected, workers, factory, harness, &rigs);
         const double wall_s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -263,6 +274,11 @@ Command AddSuiteCommand(CLI::App& parent) {
         context.shard_index = shard.index;
         context.shard_count = shard.count;
         WriteTextFile(output.path() / "report.json", sim::ReportJson(results, context));
+        std::vector<sim::HtmlScenario> pages;
+        for (size_t i = 0; i < results.size(); ++i) {
+          pages.push_back({&results[i], &selected[i], rigs[i].get()});
+        }
+        sim::WriteHtmlReport(pages, context, output.path());
         const fs::path frames = output.Subdirectory("frames");
         for (const sim::ScenarioResult& result : results) {
           WriteTextFile(frames / (result.name + ".jsonl"), sim::FramesJsonl(result));

@@ -138,6 +138,10 @@ TEST_F(SuiteCommandTest, ReportsEveryScenarioInNameOrderWithJUnit) {
   EXPECT_EQ(report["summary"]["scenarios"], 3);
   EXPECT_EQ(report["summary"]["all_as_expected"], true);
   EXPECT_THAT(ReadText(out / "frames" / "alpha.jsonl"), HasSubstr("\"scenario\":\"alpha\""));
+  // One page for the suite, a section per scenario, with snapshots.
+  const std::string page = ReadText(out / "index.html");
+  for (const std::string& name : names) EXPECT_THAT(page, HasSubstr(name));
+  EXPECT_THAT(page, HasSubstr("data:image/png;base64,"));
 
   const std::string junit = ReadText(out / "junit.xml");
   EXPECT_THAT(junit, HasSubstr("<testsuite name=\"handloop\" tests=\"3\" failures=\"0\""));
