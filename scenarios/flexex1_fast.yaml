@@ -26,4 +26,13 @@ motion:
     - {t: 2.4, pose: open}
     - {t: 2.62, pose: fist}
     - {t: 2.84, pose: open}
+# Set from what the depth-only tracker (paper energy, 2 particles, 10 iterations)
+# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
+# 27.34 mm, 18.3% of frames under 20 mm, 0 frames lost, 194312 pairs per frame.
+criteria:
+  tip_error_mm_mean: {max: 30.6}
+  pct_frames_tip_error_below_mm.20: {min: 13.3}
+  frames_lost: {max: 2}
+  counters_per_frame_mean.gaussian_pairs: {max: 223459}
+  tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass
