@@ -190,15 +190,17 @@ TEST(HarnessTest, DroppedFramesNeverReachTheTrackerAndAreNotScored) {
   const Scenario scenario = ParseScenario(
       ShortScenario(kAccuracyCriteria, "sensor: {set: {frame_drop_probability: 0.3}}\n"),
       "short.yaml");
-  testing::OracleTracker* oracle = nullptr;
-  const ScenarioResult result = Evaluate(scenario, [&oracle](const Scenario& s) {
-    auto tracker = std::make_unique<testing::OracleTracker>(BoxRig(), s);
-    oracle = tracker.get();
-    return tracker;
+  const ScenarioResult result = Evaluate(scenario, [](const Scenario& s) {
+    return std::make_unique<testing::OracleTracker>(BoxRig(), s);
   });
   const double dropped = Metric(result, "frames_dropped_sensor");
   EXPECT_GT(dropped, 0);
-  EXPECT_EQ(oracle->calls(), 30 - dropped);
+  // The oracle counts its calls; the tracker is gone with the run, its last output not.
+  std::int64_t calls = 0;
+  for (const FrameRecord& frame : result.run.frames) {
+    if (frame.tracked) calls = frame.output.counters.at("calls");
+  }
+  EXPECT_EQ(calls, 30 - dropped);
   EXPECT_EQ(Metric(result, "frames_scored"), 30 - dropped);
   EXPECT_EQ(Metric(result, "tip_error_mm_max"), 0.0);
   for (size_t i = 0; i < result.run.frames.size(); ++i) {
