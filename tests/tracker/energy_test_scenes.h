@@ -58,9 +58,10 @@ inline std::vector<ImageGaussian> ProjectedModel(const HandModel& model, const P
   return image;
 }
 
-// One term at pose, through an EnergyState as Energy builds it.
+// One term at pose, through an EnergyState as Energy builds it; counters, when not
+// null, get its work.
 inline double EvaluateTerm(const EnergyTerm& term, const HandModel& model, const Pose& pose,
-                           PoseGradient* gradient) {
+                           PoseGradient* gradient, EnergyCounters* counters = nullptr) {
   const PosedSkeleton posed = ForwardKinematics(model.skeleton, pose);
   const std::vector<PosedGaussian> gaussians = PoseGaussians(model, posed);
   EnergyState state;
@@ -68,7 +69,7 @@ inline double EvaluateTerm(const EnergyTerm& term, const HandModel& model, const
   state.model = &model;
   state.posed = &posed;
   state.gaussians = &gaussians;
-  return term.Evaluate(state, gradient, nullptr);
+  return term.Evaluate(state, gradient, counters);
 }
 
 }  // namespace handloop::tracker::testing

@@ -145,16 +145,9 @@ struct Evaluation {
 
 Evaluation EvaluateWithCounters(const SimilarityTerm& term, const HandModel& model,
                                 const Pose& pose) {
-  const PosedSkeleton posed = ForwardKinematics(model.skeleton, pose);
-  const std::vector<PosedGaussian> gaussians = PoseGaussians(model, posed);
-  EnergyState state;
-  state.pose = &pose;
-  state.model = &model;
-  state.posed = &posed;
-  state.gaussians = &gaussians;
   Evaluation result;
   EnergyCounters counters;
-  result.value = term.Evaluate(state, &result.gradient, &counters);
+  result.value = testing::EvaluateTerm(term, model, pose, &result.gradient, &counters);
   result.pairs = counters.gaussian_pairs;
   return result;
 }

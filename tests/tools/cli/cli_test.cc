@@ -12,6 +12,7 @@
 
 #include "sim/rig_io.h"
 #include "tests/sim/test_hands.h"
+#include "tests/tools/cli/cli_runner.h"
 
 namespace handloop::cli {
 namespace {
@@ -19,26 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-// Runs the program with its output in a file of the calling test's own directory
-// (ctest runs tests in parallel).
-RunResult RunHandloop(const std::string& arguments) {
-  const std::string log = ::testing::TempDir() + "/handloop_cli_" +
-                          ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".txt";
-  const std::string command = std::string(HANDLOOP_CLI) + " " + arguments + " > " + log + " 2>&1";
-  const int status = std::system(command.c_str());
-  RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  result.output = text.str();
-  return result;
-}
+using testing::RunHandloop;
 
 class CliTest : public ::testing::Test {
  protected:
@@ -52,7 +34,7 @@ class CliTest : public ::testing::Test {
   // no output directory.
   void ExpectBadInput(const std::string& arguments, const std::string& message) {
     const std::string out = dir_ + "/out";
-    const RunResult result = RunHandloop("render --out " + out + " " + arguments);
+    const testing::CliResult result = RunHandloop("render --out " + out + " " + arguments);
     EXPECT_EQ(result.exit_code, 2) << arguments << "\n" << result.output;
     EXPECT_THAT(result.output, HasSubstr(message)) << arguments;
     EXPECT_FALSE(fs::exists(out)) << arguments;
@@ -65,7 +47,7 @@ class CliTest : public ::testing::Test {
 };
 
 TEST_F(CliTest, HelpListsTheSubcommands) {
-  const RunResult result = RunHandloop("--help");
+  const testing::CliResult result = RunHandloop("--help");
   EXPECT_EQ(result.exit_code, 0);
   // Each subcommand on a line of its own under "Subcommands:".
   const size_t list = result.output.find("Subcommands:");
@@ -80,7 +62,7 @@ TEST_F(CliTest, HelpListsTheSubcommands) {
 
 TEST_F(CliTest, RenderWritesDepthLabelsPreviewAndFrames) {
   const std::string out = dir_ + "/render";
-  const RunResult result =
+  const testing::CliResult result =
       RunHandloop("render --mesh " + mesh_ +
                   " --pose fist --dof index_mcp_flex=10 --frames 2 --wall-mm 600 --sensor ideal"
                   " --out " +
@@ -174,7 +156,7 @@ TEST_F(CliTest, BadInputGivesOneMessageExitTwoAndNoOutput) {
 
 TEST_F(CliTest, RenderAppliesTheSensorModelAndRecordsTheProfile) {
   const std::string out = dir_ + "/sensor";
-  const RunResult result =
+  const testing::CliResult result =
       RunHandloop("render --mesh " + mesh_ +
                   " --frames 2 --wall-mm 600 --sensor senz3d"
                   " --sensor-set depth_noise_mm_at_300mm=2 --sensor-set invalid_codes=depthsense"
@@ -240,7 +222,7 @@ TEST_F(CliTest, BadSensorInputIsRefused) {
 
 TEST_F(CliTest, MeshRefusesBadShapeKeysAndWritesNothing) {
   const std::string out = dir_ + "/hand.glb";
-  RunResult result = RunHandloop("mesh --out " + out + " --shape lenght_mm=180");
+  testing::CliResult result = RunHandloop("mesh --out " + out + " --shape lenght_mm=180");
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("lenght_mm"));
   result = RunHandloop("mesh --out " + out + " --shape length_mm=5000");

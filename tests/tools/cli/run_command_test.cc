@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "tests/sim/test_hands.h"
+#include "tests/tools/cli/cli_runner.h"
 
 namespace handloop::cli {
 namespace {
@@ -18,31 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string output;
-};
-
-RunResult RunHandloop(const std::string& arguments) {
-  const std::string log = ::testing::TempDir() + "/handloop_run_" +
-                          ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".txt";
-  const std::string command = std::string(HANDLOOP_CLI) + " " + arguments + " > " + log + " 2>&1";
-  const int status = std::system(command.c_str());
-  RunResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  result.output = text.str();
-  return result;
-}
-
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using testing::ReadText;
+using testing::RunHandloop;
 
 class RunCommandTest : public ::testing::Test {
  protected:
@@ -74,7 +52,7 @@ class RunCommandTest : public ::testing::Test {
 TEST_F(RunCommandTest, WritesTheReportAndExitsZeroWhenAsExpected) {
   const std::string scenario = Write("  - {metric: tip_error_mm_mean, max: 1000}\n");
   // One KEY=VALUE per --tracker: the positional scenario may follow it.
-  const RunResult result =
+  const testing::CliResult result =
       RunHandloop("run --tracker particles=1 " + scenario + " --report " + dir_ + "/out");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("scenario cli_short: passed"));
@@ -130,7 +108,8 @@ TEST_F(RunCommandTest, WritesTheReportAndExitsZeroWhenAsExpected) {
 
 TEST_F(RunCommandTest, ExitsOneWhenTheVerdictIsNotAsExpected) {
   const std::string impossible = "  - {metric: tip_error_mm_mean, max: 0.001}\n";
-  RunResult result = RunHandloop("run " + Write(impossible) + " --report " + dir_ + "/out");
+  testing::CliResult result =
+      RunHandloop("run " + Write(impossible) + " --report " + dir_ + "/out");
   EXPECT_EQ(result.exit_code, 1) << result.output;
   EXPECT_THAT(result.output, HasSubstr("criterion tip_error_mm_mean"));
   EXPECT_THAT(result.output, HasSubstr("short.yaml:7"));
@@ -146,7 +125,8 @@ TEST_F(RunCommandTest, ExitsOneWhenTheVerdictIsNotAsExpected) {
 
 TEST_F(RunCommandTest, BadInputExitsTwoAndWritesNothing) {
   const std::string out = " --report " + dir_ + "/out";
-  RunResult result = RunHandloop("run " + Write("  - {metric: tip_error, max: 1}\n") + out);
+  testing::CliResult result =
+      RunHandloop("run " + Write("  - {metric: tip_error, max: 1}\n") + out);
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_THAT(result.output, HasSubstr("short.yaml:7: criteria metric 'tip_error'"));
   ExpectNoReport();

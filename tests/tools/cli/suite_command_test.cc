@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "tests/sim/test_hands.h"
+#include "tests/tools/cli/cli_runner.h"
 
 namespace handloop::cli {
 namespace {
@@ -21,25 +22,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using ::testing::HasSubstr;
 
-struct Result {
-  int exit_code = -1;
-  std::string output;
-};
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-Result Handloop(const std::string& arguments) {
-  const std::string log = ::testing::TempDir() + "/handloop_suite_" +
-                          ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".txt";
-  const int status =
-      std::system((std::string(HANDLOOP_CLI) + " " + arguments + " > " + log + " 2>&1").c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadText(log)};
-}
+using testing::ReadText;
+using Result = testing::CliResult;
+const auto& Handloop = testing::RunHandloop;
 
 json Report(const fs::path& dir) { return json::parse(ReadText(dir / "report.json")); }
 
