@@ -35,6 +35,7 @@ gtest_discover_tests(tools_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_executable(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/run_command_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/suite_command_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/compare_command_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/staged_directory_test.cc
   ${PROJECT_SOURCE_DIR}/tools/cli/staged_directory.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/meshes/committed_meshes_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_hands.cc)
@@ -56,7 +57,8 @@ if(NOT HANDLOOP_SANITIZE)
     get_filename_component(scenario_name ${scenario_file} NAME_WE)
     add_test(NAME scenario.${scenario_name}
       COMMAND handloop run ${scenario_file}
-        --report ${PROJECT_BINARY_DIR}/scenario_reports/${scenario_name} --overwrite)
+        --report ${PROJECT_BINARY_DIR}/scenario_reports/${scenario_name} --overwrite
+        --baseline ${PROJECT_SOURCE_DIR}/scenarios/baselines/report.json)
     set_tests_properties(scenario.${scenario_name} PROPERTIES LABELS scenario TIMEOUT 300)
   endforeach()
 endif()

@@ -9,6 +9,8 @@
 #include <CLI/CLI.hpp>
 #include <functional>
 
+#include "sim/report_comparison.h"
+
 namespace handloop::cli {
 
 inline constexpr int kExitOk = 0;
@@ -26,6 +28,10 @@ Command AddDemoCommand(CLI::App& parent);
 Command AddRunCommand(CLI::App& parent);
 Command AddSuiteCommand(CLI::App& parent);
 Command AddMergeCommand(CLI::App& parent);
+Command AddCompareCommand(CLI::App& parent);
+
+// compare's tolerance options, shared with suite --baseline.
+void AddComparisonToleranceOptions(CLI::App* app, sim::ComparisonTolerances* tolerances);
 
 }  // namespace handloop::cli
 

@@ -14,9 +14,9 @@ int main(int argc, char** argv) {
       "Exit codes: 0 ok, 1 a check failed, 2 bad input or usage."};
   app.require_subcommand(1);
   app.set_version_flag("--version", "handloop 0.1.0");
-  const std::vector<Command> commands = {AddMeshCommand(app),  AddRenderCommand(app),
-                                         AddDemoCommand(app),  AddRunCommand(app),
-                                         AddSuiteCommand(app), AddMergeCommand(app)};
+  const std::vector<Command> commands = {
+      AddMeshCommand(app),  AddRenderCommand(app), AddDemoCommand(app),   AddRunCommand(app),
+      AddSuiteCommand(app), AddMergeCommand(app),  AddCompareCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {

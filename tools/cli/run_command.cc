@@ -5,11 +5,13 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "sim/harness_evaluation.h"
 #include "sim/harness_html.h"
 #include "sim/harness_report.h"
 #include "sim/input_error.h"
+#include "sim/report_comparison.h"
 #include "sim/scenario_rig.h"
 #include "tools/adapter/tracker_adapter.h"
 #include "tools/cli/commands.h"
@@ -63,6 +65,8 @@ Command AddRunCommand(CLI::App& parent) {
     bool realtime = false;
     int threads = 1;
     bool overwrite = false;
+    std::string baseline;
+    sim::ComparisonTolerances tolerances;
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -83,9 +87,21 @@ Command AddRunCommand(CLI::App& parent) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   app->add_flag("--overwrite", options->overwrite, "Replace an existing report directory");
+  app->add_option("--baseline", options->baseline,
+                  "Compare the scenario with its entry in this report (a suite baseline; "
+                  "DIR/compare.md); accuracy regressions make the exit code 1");
+  AddComparisonToleranceOptions(app, &options->tolerances);
   return {app, [options] {
             const auto start = std::chrono::steady_clock::now();
             const sim::Scenario scenario = sim::LoadScenario(options->scenario);
+            std::optional<sim::ComparedReport> baseline;
+            if (!options->baseline.empty()) {
+              baseline = sim::LoadComparedReport(options->baseline);
+              // Only this scenario: the rest of the suite is not missing from a run.
+              for (auto it = baseline->scenarios.begin(); it != baseline->scenarios.end();) {
+                it = it->first == scenario.name ? std::next(it) : baseline->scenarios.erase(it);
+              }
+            }
             sim::HarnessOptions harness;
             harness.clock =
                 options->realtime ? sim::ClockMode::kRealtime : sim::ClockMode::kDeterministic;
@@ -112,9 +128,27 @@ Command AddRunCommand(CLI::App& parent) {
             WriteText(output.path() / "report.json", sim::ReportJson({result}, context));
             WriteText(output.path() / "frames.jsonl", sim::FramesJsonl(result));
             sim::WriteHtmlReport({{&result, &scenario, &rig}}, context, output.path());
+            std::optional<sim::ReportComparison> comparison;
+            if (baseline) {
+              comparison = sim::CompareReports(*baseline, sim::LoadComparedReport(output.path()),
+                                               options->tolerances);
+              comparison->candidate_source =
+                  (std::filesystem::path(options->report) / "report.json").string();
+              WriteText(output.path() / "compare.md", sim::ComparisonMarkdown(*comparison));
+            }
             output.Commit();
             PrintSummary(result, options->report);
-            return result.as_expected ? kExitOk : kExitCheckFailed;
+            if (comparison) {
+              if (baseline->scenarios.empty()) {
+                std::cout << "scenario " << scenario.name << " is not in the baseline "
+                          << options->baseline << ": nothing to compare\n";
+              } else {
+                std::cout << "against the baseline " << options->baseline << ":\n"
+                          << sim::ComparisonText(*comparison);
+              }
+            }
+            const bool regressed = comparison && comparison->regressions > 0;
+            return result.as_expected && !regressed ? kExitOk : kExitCheckFailed;
           }};
 }
 

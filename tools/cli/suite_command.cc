@@ -19,6 +19,7 @@
 #include "sim/harness_junit.h"
 #include "sim/harness_report.h"
 #include "sim/input_error.h"
+#include "sim/report_comparison.h"
 #include "sim/scenario_rig.h"
 #include "tools/adapter/tracker_adapter.h"
 #include "tools/cli/commands.h"
@@ -202,6 +203,9 @@ Command AddSuiteCommand(CLI::App& parent) {
     bool realtime = false;
     int threads = 1;
     bool overwrite = false;
+    std::string baseline;
+    bool update_baseline = false;
+    sim::ComparisonTolerances tolerances;
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -230,10 +234,30 @@ Command AddSuiteCommand(CLI::App& parent) {
                 "Wall-clock sensor at each scenario's fps (scenarios run one at a time); "
                 "criteria become optional");
   app->add_flag("--overwrite", options->overwrite, "Replace an existing report directory");
+  app->add_option("--baseline", options->baseline,
+                  "Compare the run with this committed report (as handloop compare does; "
+                  "DIR/compare.md); accuracy regressions make the exit code 1");
+  app->add_flag("--update-baseline", options->update_baseline,
+                "Write this run's report.json to the --baseline file instead of comparing "
+                "(on purpose: the tracker changed and its new results are the reference)");
+  AddComparisonToleranceOptions(app, &options->tolerances);
   return {
       app, [options] {
         const auto start = std::chrono::steady_clock::now();
         const Shard shard = ParseShard(options->shard);
+        if (options->update_baseline && options->baseline.empty()) {
+          throw sim::InputError("--update-baseline needs --baseline FILE (the file to rewrite)");
+        }
+        if (!options->baseline.empty() && shard.count > 0) {
+          throw sim::InputError(
+              "--baseline with --shard: a shard holds part of the suite; merge the shards "
+              "(handloop merge) and compare the merged report (handloop compare)");
+        }
+        // Read before anything runs: a bad baseline is bad input, found at once.
+        std::optional<sim::ComparedReport> baseline;
+        if (!options->baseline.empty() && !options->update_baseline) {
+          baseline = sim::LoadComparedReport(options->baseline);
+        }
         sim::HarnessOptions harness;
         harness.clock =
             options->realtime ? sim::ClockMode::kRealtime : sim::ClockMode::kDeterministic;
@@ -290,6 +314,13 @@ Command AddSuiteCommand(CLI::App& parent) {
           fs::create_directories(path.parent_path());
           WriteTextFile(path, sim::JUnitXml(results, junit));
         }
+        std::optional<sim::ReportComparison> comparison;
+        if (baseline) {
+          comparison = sim::CompareReports(*baseline, sim::LoadComparedReport(output.path()),
+                                           options->tolerances);
+          comparison->candidate_source = (fs::path(options->report) / "report.json").string();
+          WriteTextFile(output.path() / "compare.md", sim::ComparisonMarkdown(*comparison));
+        }
         output.Commit();
         if (!options->junit.empty() && !junit_inside) {
           const fs::path path = fs::absolute(options->junit);
@@ -309,7 +340,22 @@ Command AddSuiteCommand(CLI::App& parent) {
         std::cout << "suite: " << results.size() << " scenarios, " << passed << " passed, "
                   << (unexpected.empty() ? "all as expected" : "NOT as expected: " + unexpected)
                   << "; " << seconds << " s; report in " << options->report << "\n";
-        return unexpected.empty() ? kExitOk : kExitCheckFailed;
+        if (options->update_baseline && !unexpected.empty()) {
+          std::cout << "suite: baseline " << options->baseline
+                    << " NOT rewritten: verdicts not as expected\n";
+        } else if (options->update_baseline) {
+          const fs::path file = fs::absolute(options->baseline);
+          std::error_code ignored;
+          fs::create_directories(file.parent_path(), ignored);
+          WriteTextFileAtomically(file, ReadTextFile(fs::path(options->report) / "report.json"));
+          std::cout << "suite: baseline " << options->baseline << " rewritten from this run\n";
+        }
+        if (comparison) {
+          std::cout << "against the baseline " << options->baseline << ":\n"
+                    << sim::ComparisonText(*comparison);
+        }
+        const bool regressed = comparison && comparison->regressions > 0;
+        return unexpected.empty() && !regressed ? kExitOk : kExitCheckFailed;
       }};
 }
 

@@ -149,5 +149,34 @@ TEST_F(RunCommandTest, BadInputExitsTwoAndWritesNothing) {
   ExpectNoReport();
 }
 
+TEST_F(RunCommandTest, ComparesItsScenarioWithTheBaselinesEntryOnly) {
+  const std::string scenario = Write("  - {metric: tip_error_mm_mean, max: 1000}\n");
+  ASSERT_EQ(RunHandloop("run " + scenario + " --report " + dir_ + "/first").exit_code, 0);
+  // A suite baseline holds other scenarios too: they are not missing from one run.
+  nlohmann::json baseline = nlohmann::json::parse(ReadText(dir_ + "/first/report.json"));
+  nlohmann::json other = baseline["scenarios"][0];
+  other["name"] = "another_scenario";
+  baseline["scenarios"].push_back(other);
+  std::ofstream(dir_ + "/baseline.json") << baseline.dump(2);
+  testing::CliResult result = RunHandloop("run " + scenario + " --report " + dir_ +
+                                          "/second --baseline " + dir_ + "/baseline.json");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(ReadText(dir_ + "/second/compare.md"), HasSubstr("no regressions in 1 scenario"));
+
+  nlohmann::json& mean = baseline["scenarios"][0]["metrics"]["tip_error_mm_mean"];
+  mean = mean.get<double>() - 3.0;
+  std::ofstream(dir_ + "/baseline.json") << baseline.dump(2);
+  result = RunHandloop("run " + scenario + " --report " + dir_ + "/third --baseline " + dir_ +
+                       "/baseline.json");
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("regression: cli_short: tip_error_mm_mean"));
+
+  result = RunHandloop("run " + scenario + " --report " + dir_ + "/out --baseline " + dir_ +
+                       "/missing.json");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.output, HasSubstr("missing.json': no report.json"));
+  ExpectNoReport();
+}
+
 }  // namespace
 }  // namespace handloop::cli

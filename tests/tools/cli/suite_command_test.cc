@@ -253,5 +253,45 @@ TEST_F(SuiteCommandTest, ABadScenarioRefusesTheWholeSuite) {
   ExpectNoReport(out);
 }
 
+TEST_F(SuiteCommandTest, TheBaselineIsRewrittenOnlyOnPurposeAndComparedOtherwise) {
+  WriteThree();
+  const fs::path baseline = dir_ / "baselines" / "report.json";
+  const std::string with_baseline = " --baseline " + baseline.string();
+  Result result =
+      Handloop(Suite() + (dir_ / "first").string() + with_baseline + " --update-baseline");
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("rewritten from this run"));
+  EXPECT_EQ(ReadText(baseline), ReadText(dir_ / "first" / "report.json"));
+
+  // The same tracker again: nothing regresses, and the markdown says so.
+  result = Handloop(Suite() + (dir_ / "second").string() + with_baseline);
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(ReadText(dir_ / "second" / "compare.md"),
+              HasSubstr("## handloop compare: no regressions in 3 scenarios"));
+
+  // A baseline 5 mm better than what the tracker does: the run regressed.
+  json better = json::parse(ReadText(baseline));
+  json& alpha = better["scenarios"][0]["metrics"]["tip_error_mm_mean"];
+  alpha = alpha.get<double>() - 5.0;
+  std::ofstream(baseline) << better.dump(2);
+  result = Handloop(Suite() + (dir_ / "third").string() + with_baseline);
+  EXPECT_EQ(result.exit_code, 1) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("regression: alpha: tip_error_mm_mean"));
+  EXPECT_THAT(ReadText(dir_ / "third" / "compare.md"), HasSubstr("**regressed**"));
+
+  // Refused before anything runs.
+  result = Handloop(Suite() + (dir_ / "fourth").string() + " --update-baseline");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.output, HasSubstr("--update-baseline needs --baseline"));
+  result = Handloop(Suite() + (dir_ / "fourth").string() + with_baseline + " --shard 1/2");
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.output, HasSubstr("merge the shards"));
+  result = Handloop(Suite() + (dir_ / "fourth").string() + " --baseline " +
+                    (dir_ / "suite" / "a.yaml").string());
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.output, HasSubstr("a.yaml: not JSON"));
+  ExpectNoReport(dir_ / "fourth");
+}
+
 }  // namespace
 }  // namespace handloop::cli
