@@ -19,22 +19,6 @@ double MillisecondsBetween(Clock::time_point from, Clock::time_point to) {
   return std::chrono::duration<double, std::milli>(to - from).count();
 }
 
-// A tracker that breaks the contract is a bug on its side: say so plainly.
-void CheckOutput(const TrackerOutput& output, const std::string& description, int frame) {
-  const std::string& status = output.status;
-  if (status != kStatusTracking && status != kStatusLost && status != kStatusReinitialized) {
-    throw std::logic_error(description + ": frame " + std::to_string(frame) + ": unknown status '" +
-                           status + "'");
-  }
-  if (!output.has_pose) return;
-  for (const Eigen::Vector3d& keypoint : output.keypoints) {
-    if (!keypoint.allFinite()) {
-      throw std::logic_error(description + ": frame " + std::to_string(frame) +
-                             ": keypoints are not finite");
-    }
-  }
-}
-
 // The truth of a frame the realtime clock skipped without simulating it: the same
 // skeleton the renderer poses.
 std::array<Eigen::Vector3d, kNumKeypoints> TruthAt(const HandRig& rig, const SceneState& scene) {
@@ -67,7 +51,7 @@ class Loop {
 
   void Track(const CapturedFrame& captured, FrameRecord* record) {
     record->output = tracker_->Track(captured.sensor.depth, captured.sensor.timestamp);
-    CheckOutput(record->output, description_, record->frame);
+    CheckTrackerOutput(record->output, description_, record->frame);
     record->tracked = true;
   }
 
@@ -137,6 +121,22 @@ class Loop {
 };
 
 }  // namespace
+
+// A tracker that breaks the contract is a bug on its side: say so plainly.
+void CheckTrackerOutput(const TrackerOutput& output, const std::string& description, int frame) {
+  const std::string& status = output.status;
+  if (status != kStatusTracking && status != kStatusLost && status != kStatusReinitialized) {
+    throw std::logic_error(description + ": frame " + std::to_string(frame) + ": unknown status '" +
+                           status + "'");
+  }
+  if (!output.has_pose) return;
+  for (const Eigen::Vector3d& keypoint : output.keypoints) {
+    if (!keypoint.allFinite()) {
+      throw std::logic_error(description + ": frame " + std::to_string(frame) +
+                             ": keypoints are not finite");
+    }
+  }
+}
 
 const char* ClockModeName(ClockMode mode) {
   return mode == ClockMode::kRealtime ? "realtime" : "deterministic";

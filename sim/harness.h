@@ -43,6 +43,9 @@ struct FrameRecord {
   bool delivered = false;     // false: the sensor dropped it
   bool tracked = false;       // delivered and given to the tracker
   bool dropped_busy = false;  // realtime: delivered while the tracker was busy
+  // Whether truth holds ground truth: always in the closed loop; recorded sequences
+  // (sim/recording.h) may have unannotated frames, or only fingertips (the rest NaN).
+  bool annotated = true;
   std::array<Eigen::Vector3d, kNumKeypoints> truth;  // camera frame, mm
   TrackerOutput output;                              // valid if tracked
   // Wall-clock ms from delivery (realtime: the delivery instant, or the end of its
@@ -74,6 +77,10 @@ std::unique_ptr<TrackerUnderTest> MakeScenarioTracker(const Scenario& scenario,
 // overrides, sensor parameters); a tracker's own exceptions pass through.
 ScenarioRun RunScenario(const Scenario& scenario, const HandRig& rig, TrackerUnderTest* tracker,
                         const HarnessOptions& options);
+
+// Throws std::logic_error (naming the tracker and frame) for an output that breaks the
+// interface's contract: an unknown status, or non-finite keypoints with a pose.
+void CheckTrackerOutput(const TrackerOutput& output, const std::string& description, int frame);
 
 }  // namespace handloop::sim
 

@@ -93,6 +93,12 @@ std::string ShortHash(const std::string& hash) {
   return digits.substr(0, 8);
 }
 
+double ItemFps(const HtmlScenario& item) {
+  if (item.scenario != nullptr) return item.scenario->fps;
+  if (item.recording != nullptr && item.recording->fps > 0.0) return item.recording->fps;
+  return 60.0;
+}
+
 std::string Header(const std::vector<HtmlScenario>& scenarios, const ReportContext& context) {
   const BuildInfo build = CurrentBuildInfo();
   const MachineInfo machine = CurrentMachine();
@@ -184,7 +190,7 @@ std::string ErrorPlot(const HtmlScenario& item, const std::vector<int>& worst,
                       const std::string& anchor) {
   const ScenarioResult& result = *item.result;
   internal::ErrorSeries series;
-  series.fps = item.scenario != nullptr ? item.scenario->fps : 60.0;
+  series.fps = ItemFps(item);
   for (size_t i = 0; i < result.run.frames.size(); ++i) {
     const FrameRecord& record = result.run.frames[i];
     const FrameScore score =
@@ -263,12 +269,19 @@ std::string TimePlot(const ScenarioResult& result) {
 
 std::string Snapshots(const HtmlScenario& item, const std::vector<int>& worst,
                       const std::string& anchor, int threads) {
-  if (item.scenario == nullptr || item.rig == nullptr) {
+  std::vector<internal::Snapshot> snapshots;
+  if (item.recording != nullptr) {
+    snapshots = internal::MakeRecordedSnapshots(
+        *item.recording, *item.result,
+        worst.empty() ? internal::SpreadFrames(item.result->run, kHtmlSnapshots) : worst);
+  } else if (item.scenario == nullptr || item.rig == nullptr) {
     return "<p>No snapshots: the scenario and its hand were not given to the report.</p>";
+  } else if (worst.empty()) {
+    return "<p>No snapshots: no frame was scored.</p>";
+  } else {
+    snapshots = internal::MakeSnapshots(*item.scenario, *item.rig, *item.result, worst, threads);
   }
-  if (worst.empty()) return "<p>No snapshots: no frame was scored.</p>";
-  const std::vector<internal::Snapshot> snapshots =
-      internal::MakeSnapshots(*item.scenario, *item.rig, *item.result, worst, threads);
+  if (snapshots.empty()) return "<p>No snapshots: no frame was tracked.</p>";
   std::string html = "<div class=\"snaps\">";
   for (size_t rank = 0; rank < snapshots.size(); ++rank) {
     const internal::Snapshot& snapshot = snapshots[rank];
@@ -277,8 +290,10 @@ std::string Snapshots(const HtmlScenario& item, const std::vector<int>& worst,
             "\" src=\"data:image/png;base64," + internal::Base64(snapshot.png) +
             "\"><figcaption><b>#" + std::to_string(rank + 1) + "</b> frame " +
             std::to_string(snapshot.frame) + ", t = " + Fixed(snapshot.time_s, 3) +
-            " s, fingertip error <b>" + Fixed(snapshot.tip_error_mm, 1) + " mm</b>, status " +
-            EscapeHtml(snapshot.status) +
+            (std::isfinite(snapshot.tip_error_mm)
+                 ? " s, fingertip error <b>" + Fixed(snapshot.tip_error_mm, 1) + " mm</b>"
+                 : std::string(" s (not annotated)")) +
+            ", status " + EscapeHtml(snapshot.status) +
             (snapshot.pose_held ? " (no pose: scored with the last one)" : "") +
             (snapshot.truth_matches ? ""
                                     : " <span class=\"warn\">re-simulated truth differs from the "
@@ -296,7 +311,7 @@ std::string Section(const HtmlScenario& item, size_t index, int threads) {
   const std::string anchor = Anchor(index, result.name);
   const Verdict verdict = VerdictOf(result);
   // Distinct moments: at least 1/6 s apart.
-  const double fps = item.scenario != nullptr ? item.scenario->fps : 60.0;
+  const double fps = ItemFps(item);
   const std::vector<int> worst = internal::WorstFrames(
       metrics, kHtmlSnapshots, std::max(1, static_cast<int>(std::lround(fps / 6.0))));
   std::string html = "<section id=\"" + anchor + "\"><h2>" + EscapeHtml(result.name) +

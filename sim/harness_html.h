@@ -22,6 +22,7 @@
 
 #include "sim/harness_evaluation.h"
 #include "sim/harness_report.h"
+#include "sim/recording.h"
 
 namespace handloop::sim {
 
@@ -31,6 +32,9 @@ struct HtmlScenario {
   // section has no snapshots (and no description without the scenario).
   const Scenario* scenario = nullptr;
   const HandRig* rig = nullptr;
+  // Or a recorded sequence (handloop track, sim/recording.h): snapshots from its depth
+  // files, of the worst scored frames, or of frames spread over it without annotations.
+  const Recording* recording = nullptr;
 };
 
 // Snapshots per scenario.

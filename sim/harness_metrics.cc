@@ -132,9 +132,11 @@ void AddJitter(const ScenarioRun& run, std::map<std::string, double>* values) {
     const FrameRecord& at = run.frames[i];
     const FrameRecord& after = run.frames[i + 1];
     if (!posed(before) || !posed(at) || !posed(after)) continue;
+    const double truth_accel = MeanAcceleration(before.truth, at.truth, after.truth);
+    if (!std::isfinite(truth_accel)) continue;  // not annotated, or not every keypoint
     estimate.push_back(
         MeanAcceleration(before.output.keypoints, at.output.keypoints, after.output.keypoints));
-    truth.push_back(MeanAcceleration(before.truth, at.truth, after.truth));
+    truth.push_back(truth_accel);
   }
   (*values)["estimate_accel_mm_per_frame2"] = Mean(estimate);
   (*values)["truth_accel_mm_per_frame2"] = Mean(truth);
@@ -146,7 +148,7 @@ void AddTipSpeed(const ScenarioRun& run, double fps, std::map<std::string, doubl
   for (size_t i = 1; i < run.frames.size(); ++i) {
     for (int tip : FingertipKeypoints()) {
       const double mm_per_frame = (run.frames[i].truth[tip] - run.frames[i - 1].truth[tip]).norm();
-      speeds.push_back(mm_per_frame * fps / 1000.0);
+      if (std::isfinite(mm_per_frame)) speeds.push_back(mm_per_frame * fps / 1000.0);
     }
   }
   (*values)["tip_speed_m_per_s_p50"] = Percentile(speeds, 0.5);
@@ -297,12 +299,14 @@ ScenarioMetrics ComputeMetrics(const ScenarioRun& run, double fps) {
       ++without_pose;
       continue;
     }
+    if (!record.annotated) continue;
     FrameScore& score = metrics.frames[i];
     score.scored = true;
     score.tip_error_mm = MeanKeypointError(*last_pose, record.truth, FingertipKeypoints());
     score.keypoint_error_mm = MeanKeypointError(*last_pose, record.truth, all);
     tip_errors.push_back(score.tip_error_mm);
-    keypoint_errors.push_back(score.keypoint_error_mm);
+    // Fingertip-only annotations (Dexter1) leave the other keypoints NaN.
+    if (std::isfinite(score.keypoint_error_mm)) keypoint_errors.push_back(score.keypoint_error_mm);
   }
   values["frames"] = static_cast<double>(run.frames.size());
   values["frames_tracked"] = tracked;

@@ -7,6 +7,9 @@
 // reports for it (the real tracker holds its last pose), so losing the hand costs
 // accuracy. A tracked frame without a pose is scored with the last pose the tracker
 // did return; before its first pose it is not scored (frames_without_pose counts it).
+// A recorded frame without annotations (FrameRecord::annotated) is not scored; NaN
+// truth keypoints (fingertip-only annotations) leave the keypoint errors, the jitter
+// and the speeds out of the frames they miss.
 // Frames the sensor dropped (frames_dropped_sensor) and, in realtime mode, frames
 // that arrived while the tracker was busy (frames_dropped_busy) are not scored.
 //

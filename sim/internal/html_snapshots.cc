@@ -106,10 +106,15 @@ cv::Mat DrawSnapshot(const cv::Mat& depth_16u, const CameraIntrinsics& intrinsic
   // Colour range around the hand: red at its nearest point, blue well behind it.
   double near_mm = 1e9;
   double far_mm = -1e9;
-  for (const Eigen::Vector3d& keypoint : truth) {
-    near_mm = std::min(near_mm, keypoint.z());
-    far_mm = std::max(far_mm, keypoint.z());
-  }
+  auto extend = [&](const std::array<Eigen::Vector3d, kNumKeypoints>& keypoints) {
+    for (const Eigen::Vector3d& keypoint : keypoints) {
+      if (!std::isfinite(keypoint.z())) continue;  // recorded: not annotated
+      near_mm = std::min(near_mm, keypoint.z());
+      far_mm = std::max(far_mm, keypoint.z());
+    }
+  };
+  extend(truth);
+  if (!(near_mm < 1e8) && estimate != nullptr) extend(*estimate);
   if (!(near_mm < 1e8)) near_mm = far_mm = 400.0;
   near_mm = std::max(1.0, near_mm - 30.0);
   far_mm = std::max(near_mm + 100.0, far_mm + 80.0);
@@ -125,6 +130,31 @@ cv::Mat DrawSnapshot(const cv::Mat& depth_16u, const CameraIntrinsics& intrinsic
   return image;
 }
 
+namespace {
+
+// A snapshot of one frame of a result, drawn over the depth the tracker saw.
+Snapshot DrawFrame(const ScenarioResult& result, int frame, const cv::Mat& depth,
+                   const CameraIntrinsics& intrinsics) {
+  const FrameRecord& record = result.run.frames.at(frame);
+  const FrameScore& score = result.metrics.frames.at(frame);
+  Snapshot snapshot;
+  snapshot.frame = frame;
+  snapshot.time_s = record.time_s;
+  snapshot.tip_error_mm = score.scored ? score.tip_error_mm : std::nan("");
+  snapshot.status = record.tracked ? record.output.status : "not tracked";
+  snapshot.pose_held = record.tracked && !record.output.has_pose;
+  const std::string error =
+      score.scored ? "  tip " + Fixed(snapshot.tip_error_mm, 1) + " mm  " : "  ";
+  const std::string label = "frame " + std::to_string(frame) + "  t " + Fixed(record.time_s, 3) +
+                            " s" + error + snapshot.status;
+  const cv::Mat image =
+      DrawSnapshot(depth, intrinsics, record.truth, ScoredEstimate(result.run, frame), label);
+  cv::imencode(".png", image, snapshot.png);
+  return snapshot;
+}
+
+}  // namespace
+
 std::vector<Snapshot> MakeSnapshots(const Scenario& scenario, const HandRig& rig,
                                     const ScenarioResult& result, const std::vector<int>& frames,
                                     int threads) {
@@ -132,24 +162,42 @@ std::vector<Snapshot> MakeSnapshots(const Scenario& scenario, const HandRig& rig
   if (frames.empty()) return snapshots;
   FrameRecapturer recapturer(scenario, rig, threads);
   for (const int frame : frames) {
-    const FrameRecord& record = result.run.frames.at(frame);
     const CapturedFrame& captured = recapturer.Capture(frame);
-    Snapshot snapshot;
-    snapshot.frame = frame;
-    snapshot.time_s = record.time_s;
-    snapshot.tip_error_mm = result.metrics.frames.at(frame).tip_error_mm;
-    snapshot.status = record.tracked ? record.output.status : "not tracked";
-    snapshot.pose_held = record.tracked && !record.output.has_pose;
-    snapshot.truth_matches = captured.truth.keypoints_camera == record.truth;
-    const std::string label = "frame " + std::to_string(frame) + "  t " + Fixed(record.time_s, 3) +
-                              " s  tip " + Fixed(snapshot.tip_error_mm, 1) + " mm  " +
-                              snapshot.status;
-    const cv::Mat image = DrawSnapshot(captured.sensor.depth, scenario.camera.intrinsics,
-                                       record.truth, ScoredEstimate(result.run, frame), label);
-    cv::imencode(".png", image, snapshot.png);
-    snapshots.push_back(std::move(snapshot));
+    snapshots.push_back(
+        DrawFrame(result, frame, captured.sensor.depth, scenario.camera.intrinsics));
+    snapshots.back().truth_matches =
+        captured.truth.keypoints_camera == result.run.frames.at(frame).truth;
   }
   return snapshots;
+}
+
+std::vector<Snapshot> MakeRecordedSnapshots(const Recording& recording,
+                                            const ScenarioResult& result,
+                                            const std::vector<int>& frames) {
+  std::vector<Snapshot> snapshots;
+  for (const int frame : frames) {
+    const RecordedFrame& recorded = recording.frames.at(frame);
+    const cv::Mat depth = recorded.depth ? ReadRecordedDepth(*recorded.depth, recording.intrinsics)
+                                         : cv::Mat::zeros(recording.intrinsics.height,
+                                                          recording.intrinsics.width, CV_16UC1);
+    snapshots.push_back(DrawFrame(result, frame, depth, recording.intrinsics));
+  }
+  return snapshots;
+}
+
+std::vector<int> SpreadFrames(const ScenarioRun& run, int count) {
+  std::vector<int> tracked;
+  for (const FrameRecord& record : run.frames) {
+    if (record.tracked) tracked.push_back(record.frame);
+  }
+  std::vector<int> chosen;
+  if (tracked.empty() || count <= 0) return chosen;
+  const int n = static_cast<int>(tracked.size());
+  for (int i = 0; i < std::min(count, n); ++i) {
+    const int index = count == 1 || n == 1 ? 0 : i * (n - 1) / (std::min(count, n) - 1);
+    if (chosen.empty() || chosen.back() != tracked[index]) chosen.push_back(tracked[index]);
+  }
+  return chosen;
 }
 
 }  // namespace handloop::sim::internal

@@ -13,6 +13,7 @@
 
 #include "sim/harness_evaluation.h"
 #include "sim/motion.h"
+#include "sim/recording.h"
 #include "sim/simulated_camera.h"
 
 namespace handloop::sim::internal {
@@ -62,6 +63,16 @@ struct Snapshot {
 std::vector<Snapshot> MakeSnapshots(const Scenario& scenario, const HandRig& rig,
                                     const ScenarioResult& result, const std::vector<int>& frames,
                                     int threads);
+
+// The same for a recorded sequence: its depth read back from disk; the truth drawn
+// where annotated.
+std::vector<Snapshot> MakeRecordedSnapshots(const Recording& recording,
+                                            const ScenarioResult& result,
+                                            const std::vector<int>& frames);
+
+// Up to `count` tracked frames spread evenly over the run (first and last included):
+// the snapshots of a run without annotations.
+std::vector<int> SpreadFrames(const ScenarioRun& run, int count);
 
 }  // namespace handloop::sim::internal
 

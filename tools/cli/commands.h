@@ -29,6 +29,7 @@ Command AddRunCommand(CLI::App& parent);
 Command AddSuiteCommand(CLI::App& parent);
 Command AddMergeCommand(CLI::App& parent);
 Command AddCompareCommand(CLI::App& parent);
+Command AddTrackCommand(CLI::App& parent);
 
 // compare's tolerance options, shared with suite --baseline.
 void AddComparisonToleranceOptions(CLI::App* app, sim::ComparisonTolerances* tolerances);

@@ -4,6 +4,9 @@
 
 #include "sim/hand_pose.h"
 #include "sim/input_error.h"
+#include "sim/motion.h"
+#include "sim/scenario.h"
+#include "sim/scenario_rig.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/render_job.h"
 
@@ -115,6 +118,39 @@ int RunJob(RenderJob job, const SceneOptions& scene) {
   return kExitOk;
 }
 
+// handloop render --scenario: the frames RunScenario (sim/harness.cc) would give the
+// tracker, with the same camera, seed, frame indices, times and scene.
+int RenderScenario(const CLI::App& app, const std::string& file, const SceneOptions& scene) {
+  for (const CLI::Option* option : app.get_options()) {
+    const std::string name = option->get_name();
+    if (option->count() == 0 || name == "--scenario" || name == "--out" || name == "--threads" ||
+        name == "--overwrite") {
+      continue;
+    }
+    throw sim::InputError(name +
+                          " with --scenario: the scenario sets the hand, camera, sensor "
+                          "and motion (only --out, --threads and --overwrite apply)");
+  }
+  const sim::Scenario scenario = sim::LoadScenario(file);
+  const sim::HandRig rig = sim::BuildScenarioRig(scenario.hand);
+  const sim::ScenarioScene motion(scenario);
+  RenderJob job;
+  job.sensor = scenario.sensor.profile;
+  job.seed = scenario.seed;
+  job.fps = scenario.fps;
+  job.mesh_path = scenario.hand.mesh_file.empty()
+                      ? std::string("generated from the scenario's hand")
+                      : scenario.hand.mesh_file.string();
+  job.rig = &rig;
+  job.intrinsics = scenario.camera.intrinsics;
+  job.threads = scene.threads;
+  job.scene_at = [motion](double time) { return motion.At(time); };
+  for (int i = 0; i < scenario.FrameCount(); ++i) {
+    job.frames.push_back({scenario.name, motion.At(scenario.FrameTime(i))});
+  }
+  return RunJob(std::move(job), scene);
+}
+
 }  // namespace
 
 Command AddRenderCommand(CLI::App& parent) {
@@ -126,13 +162,19 @@ Command AddRenderCommand(CLI::App& parent) {
     std::string pose = "open";
     std::vector<std::string> dofs;
     int frames = 1;
+    std::string scenario;
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
       "render",
       "Render a posed hand through the sensor model: 16-bit depth as the camera delivers it, "
-      "the exact depth, part labels, amplitude, a shaded preview and frames.jsonl");
-  AddRigOptions(app, &options->rig, true);
+      "the exact depth, part labels, amplitude, a shaded preview and frames.jsonl. With "
+      "--scenario, the scenario's frames exactly as the closed loop captures them (a "
+      "recording for handloop track)");
+  AddRigOptions(app, &options->rig, false);
+  app->add_option("--scenario", options->scenario,
+                  "Render this scenario's sequence (its hand, camera path, sensor, seed, scene and "
+                  "motion; only --out, --threads and --overwrite apply)");
   app->add_option("--pose", options->pose, "Named pose")->capture_default_str();
   app->add_option(
       "--dof", options->dofs,
@@ -144,7 +186,12 @@ Command AddRenderCommand(CLI::App& parent) {
   AddCameraOptions(app, &options->camera);
   AddSceneOptions(app, &options->scene);
   AddSensorOptions(app, &options->sensor);
-  return {app, [options] {
+  return {app, [options, app] {
+            if (!options->scenario.empty())
+              return RenderScenario(*app, options->scenario, options->scene);
+            if (options->rig.mesh_path.empty()) {
+              throw sim::InputError("--mesh is required (or --scenario FILE)");
+            }
             // Validate every input before anything is written.
             const sim::SensorProfile sensor = ResolveSensor(options->sensor);
             sim::HandPose articulation = sim::NamedPoseOrThrow(options->pose);

@@ -236,7 +236,8 @@ void AddSensorOptions(CLI::App* app, SensorOptions* options) {
       ->capture_default_str();
   app->add_option("--sensor-set", options->settings,
                   "Override one sensor key, KEY=VALUE (repeatable; sim/README.md explains "
-                  "each):\n" + sim::SensorKeysHelp());
+                  "each):\n" +
+                      sim::SensorKeysHelp());
   app->add_option("--seed", options->seed, "Seed of the sensor's noise")->capture_default_str();
   app->add_option("--fps", options->fps, "Frame rate: frame i is taken at i / fps seconds")
       ->capture_default_str()
@@ -273,8 +274,12 @@ void WriteRenderJob(const RenderJob& job, const StagedDirectory& output) {
   std::vector<std::string> names;
   for (int index = 0; index < static_cast<int>(job.frames.size()); ++index) {
     const std::string name = FrameFileName(index);
-    camera.Capture(job.frames[index].scene, static_cast<std::uint32_t>(index), index / job.fps,
-                   &captured);
+    if (job.scene_at) {
+      camera.Capture(job.scene_at, static_cast<std::uint32_t>(index), index / job.fps, &captured);
+    } else {
+      camera.Capture(job.frames[index].scene, static_cast<std::uint32_t>(index), index / job.fps,
+                     &captured);
+    }
     if (captured.sensor.delivered) {
       WritePng(depth_dir / name, captured.sensor.depth);
       WritePng(amplitude_dir / name, AmplitudeImage(captured.sensor.amplitude));

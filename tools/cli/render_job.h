@@ -11,6 +11,7 @@
 #include "sim/hand_frame_renderer.h"
 #include "sim/hand_rig.h"
 #include "sim/sensor_parameters.h"
+#include "sim/simulated_camera.h"
 #include "tools/cli/staged_directory.h"
 
 namespace handloop::cli {
@@ -65,6 +66,10 @@ struct RenderJob {
   sim::SensorProfile sensor;
   std::uint64_t seed = 1;
   double fps = 60.0;
+  // Set for a moving scene (handloop render --scenario): frame i is captured from
+  // scene_at around time i / fps, exactly as the closed loop captures it; frames[i]
+  // then holds the scene at that time (for frames.jsonl).
+  sim::SimulatedCamera::SceneAt scene_at;
   bool contact_sheet = false;  // also write contact_sheet.png: every preview, captioned
   bool sensor_sheet = false;   // also write sensor_sheet.png: frame 0 through each profile
 };
