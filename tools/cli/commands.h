@@ -31,6 +31,9 @@ Command AddMergeCommand(CLI::App& parent);
 Command AddCompareCommand(CLI::App& parent);
 Command AddTrackCommand(CLI::App& parent);
 
+// The tracker's KEY=VALUE settings as a help footer (run, suite, track).
+void AddTrackerKeysFooter(CLI::App* app);
+
 // compare's tolerance options, shared with suite --baseline.
 void AddComparisonToleranceOptions(CLI::App* app, sim::ComparisonTolerances* tolerances);
 

@@ -91,6 +91,7 @@ Command AddRunCommand(CLI::App& parent) {
                   "Compare the scenario with its entry in this report (a suite baseline; "
                   "DIR/compare.md); accuracy regressions make the exit code 1");
   AddComparisonToleranceOptions(app, &options->tolerances);
+  AddTrackerKeysFooter(app);
   return {app, [options] {
             const auto start = std::chrono::steady_clock::now();
             const sim::Scenario scenario = sim::LoadScenario(options->scenario);

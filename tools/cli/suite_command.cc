@@ -141,7 +141,8 @@ std::string ScenarioLine(const sim::ScenarioResult& result) {
 std::vector<sim::ScenarioResult> RunAll(const std::vector<sim::Scenario>& scenarios, int workers,
                                         const sim::TrackerFactory& factory,
                                         const sim::HarnessOptions& options,
-                                        std::vector<std::unique_ptr<sim::HandRig>>* rigs) {
+                                        std::vector<std::shared_ptr<const sim::HandRig>>* rigs) {
+  sim::ScenarioRigCache rig_cache;
   std::vector<std::optional<sim::ScenarioResult>> results(scenarios.size());
   rigs->clear();
   rigs->resize(scenarios.size());
@@ -155,7 +156,7 @@ std::vector<sim::ScenarioResult> RunAll(const std::vector<sim::Scenario>& scenar
       const size_t i = next++;
       if (i >= scenarios.size()) return;
       try {
-        auto rig = std::make_unique<sim::HandRig>(sim::BuildScenarioRig(scenarios[i].hand));
+        std::shared_ptr<const sim::HandRig> rig = rig_cache.Get(scenarios[i].hand);
         sim::ScenarioResult result =
             sim::EvaluateScenario(scenarios[i], rig.get(), factory, options);
         (*rigs)[i] = std::move(rig);
@@ -241,6 +242,7 @@ Command AddSuiteCommand(CLI::App& parent) {
                 "Write this run's report.json to the --baseline file instead of comparing "
                 "(on purpose: the tracker changed and its new results are the reference)");
   AddComparisonToleranceOptions(app, &options->tolerances);
+  AddTrackerKeysFooter(app);
   return {
       app, [options] {
         const auto start = std::chrono::steady_clock::now();
@@ -283,7 +285,7 @@ Command AddSuiteCommand(CLI::App& parent) {
                   << (shard.count ? " (shard " + options->shard + ")" : "") << " on " << workers
                   << " worker" << (workers == 1 ? "" : "s") << " x " << harness.threads << " thread"
                   << (harness.threads == 1 ? "" : "s") << std::endl;
-        std::vector<std::unique_ptr<sim::HandRig>> rigs;
+        std::vector<std::shared_ptr<const sim::HandRig>> rigs;
         const std::vector<sim::ScenarioResult> results =
             RunAll(selected, workers, factory, harness, &rigs);
         const double wall_s =

@@ -16,6 +16,7 @@
 #include "tools/cli/commands.h"
 #include "tools/cli/staged_directory.h"
 #include "tools/cli/text_files.h"
+#include "tracker/tracker_config.h"
 
 namespace handloop::cli {
 namespace {
@@ -39,6 +40,13 @@ std::string RecordingName(const fs::path& dir) {
 }
 
 }  // namespace
+
+void AddTrackerKeysFooter(CLI::App* app) {
+  app->footer(
+      "Tracker settings (--tracker KEY=VALUE; a scenario's `tracker:` map takes the "
+      "same keys):\n" +
+      tracker::TrackerKeysHelp());
+}
 
 Command AddTrackCommand(CLI::App& parent) {
   struct Options {
@@ -76,6 +84,7 @@ Command AddTrackCommand(CLI::App& parent) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   app->add_flag("--overwrite", options->overwrite, "Replace an existing report directory");
+  AddTrackerKeysFooter(app);
   return {app, [options] {
             const auto start = std::chrono::steady_clock::now();
             sim::Recording recording = sim::LoadRecording(options->input, options->fps);

@@ -52,10 +52,18 @@ TEST_F(CliTest, HelpListsTheSubcommands) {
   // Each subcommand on a line of its own under "Subcommands:".
   const size_t list = result.output.find("Subcommands:");
   ASSERT_NE(list, std::string::npos);
-  for (const char* command : {"\n  mesh ", "\n  render ", "\n  demo "}) {
+  for (const char* command : {"\n  mesh ", "\n  render ", "\n  demo ", "\n  run ", "\n  suite ",
+                              "\n  merge ", "\n  compare ", "\n  track "}) {
     EXPECT_THAT(result.output.substr(list), HasSubstr(command));
   }
   EXPECT_EQ(RunHandloop("render --help").exit_code, 0);
+  // The commands that run the tracker list its settings.
+  for (const char* command : {"run", "suite", "track"}) {
+    const testing::CliResult help = RunHandloop(std::string(command) + " --help");
+    EXPECT_EQ(help.exit_code, 0) << command;
+    EXPECT_THAT(help.output, HasSubstr("Tracker settings (--tracker KEY=VALUE")) << command;
+    EXPECT_THAT(help.output, HasSubstr("\n  particles (integer")) << command;
+  }
   EXPECT_EQ(RunHandloop("").exit_code, 2);
   EXPECT_EQ(RunHandloop("fly").exit_code, 2);
 }
