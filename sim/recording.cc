@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "sim/input_error.h"
+#include "sim/internal/json_lines.h"
 #include "sim/internal/yaml_fields.h"
 
 namespace handloop::sim {
@@ -24,14 +25,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kUnannotatedValue = 3.2e7;
 constexpr double kDexter1Fps = 25.0;
 constexpr double kPlainFolderFps = 30.0;
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot read " + path.string());
-  std::string text(std::istreambuf_iterator<char>(in), {});
-  if (in.bad()) throw InputError("cannot read " + path.string());
-  return text;
-}
 
 std::string LineAt(const fs::path& file, int line) {
   return file.string() + ":" + std::to_string(line);
@@ -85,19 +78,7 @@ CameraIntrinsics IntrinsicsFromJson(const json& value, const std::string& where)
 }
 
 void LoadOurLayout(const fs::path& frames_file, Recording* recording) {
-  std::ifstream in(frames_file);
-  std::string line;
-  int line_number = 0;
-  while (std::getline(in, line)) {
-    ++line_number;
-    if (line.empty()) continue;
-    const std::string where = LineAt(frames_file, line_number);
-    json record;
-    try {
-      record = json::parse(line);
-    } catch (const json::exception& error) {
-      throw InputError(where + ": not JSON: " + error.what());
-    }
+  internal::ForEachJsonLine(frames_file, [recording](const json& record, const std::string& where) {
     if (!record.is_object() || !record["frame"].is_number_integer() ||
         !record["timestamp"].is_number()) {
       throw InputError(where + ": a frame needs an integer 'frame' and a number 'timestamp'");
@@ -118,7 +99,7 @@ void LoadOurLayout(const fs::path& frames_file, Recording* recording) {
       recording->intrinsics_from_recording = true;
     }
     recording->frames.push_back(frame);
-  }
+  });
   if (recording->frames.size() >= 2) {
     recording->fps = 1.0 / (recording->frames[1].timestamp_s - recording->frames[0].timestamp_s);
   }
@@ -141,7 +122,7 @@ void FillUnannotated(int frame_count, Annotations* annotations) {
 
 void LoadPos3d(const fs::path& file, int frame_count, Annotations* annotations) {
   annotations->format = "dexter1_pos3d";
-  std::istringstream lines(ReadFile(file));
+  std::istringstream lines(internal::ReadWholeFile(file));
   std::string line;
   int line_number = 0, frame = 0;
   static constexpr int kTips[] = {4, 8, 12, 16, 20};  // thumb, index, middle, ring, little
@@ -185,19 +166,7 @@ void LoadPos3d(const fs::path& file, int frame_count, Annotations* annotations) 
 
 void LoadJsonLines(const fs::path& file, int frame_count, Annotations* annotations) {
   annotations->format = "jsonl";
-  std::istringstream lines(ReadFile(file));
-  std::string line;
-  int line_number = 0;
-  while (std::getline(lines, line)) {
-    ++line_number;
-    if (line.empty()) continue;
-    const std::string where = LineAt(file, line_number);
-    json record;
-    try {
-      record = json::parse(line);
-    } catch (const json::exception& error) {
-      throw InputError(where + ": not JSON: " + error.what());
-    }
+  internal::ForEachJsonLine(file, [&](const json& record, const std::string& where) {
     if (!record.is_object() || !record["frame"].is_number_integer()) {
       throw InputError(where + ": an annotation needs an integer 'frame'");
     }
@@ -221,7 +190,7 @@ void LoadJsonLines(const fs::path& file, int frame_count, Annotations* annotatio
           Eigen::Vector3d(point[0].get<double>(), point[1].get<double>(), point[2].get<double>());
     }
     annotations->annotated[frame] = true;
-  }
+  });
 }
 
 }  // namespace
@@ -256,7 +225,8 @@ Recording LoadRecording(const fs::path& dir, double fps) {
 }
 
 CameraIntrinsics LoadIntrinsics(const fs::path& file) {
-  const internal::YamlField root = internal::YamlField::Parse(ReadFile(file), file.string());
+  const internal::YamlField root =
+      internal::YamlField::Parse(internal::ReadWholeFile(file), file.string());
   root.ExpectMap({"width", "height", "fx", "fy", "cx", "cy"});
   CameraIntrinsics intrinsics;
   intrinsics.width = root.Required("width").Integer(1, 100000);

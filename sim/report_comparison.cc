@@ -2,13 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
 
 #include "sim/harness_report.h"
 #include "sim/input_error.h"
+#include "sim/internal/json_lines.h"
 #include "sim/internal/signed_rank.h"
 
 namespace handloop::sim {
@@ -18,14 +17,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot read " + path.string());
-  std::string text(std::istreambuf_iterator<char>(in), {});
-  if (in.bad()) throw InputError("cannot read " + path.string());
-  return text;
-}
 
 double NumberOrNaN(const json& value) { return value.is_number() ? value.get<double>() : kNaN; }
 
@@ -56,7 +47,7 @@ ReportFile ReadReport(const fs::path& path) {
     throw InputError("'" + path.string() + "': no report.json (not a report)");
   }
   try {
-    read.report = json::parse(ReadFile(read.file));
+    read.report = json::parse(internal::ReadWholeFile(read.file));
   } catch (const json::exception& error) {
     throw InputError(read.file.string() + ": not JSON: " + error.what());
   }
@@ -84,28 +75,15 @@ std::map<std::string, std::map<int, double>> ReadTimings(const ReportFile& repor
         (frames.filename() == "frames.jsonl" && scenarios.size() != 1)) {
       continue;
     }
-    std::ifstream in(frames);
-    std::string line;
-    int line_number = 0;
     std::map<int, double>& by_frame = timings[name];
-    while (std::getline(in, line)) {
-      ++line_number;
-      if (line.empty()) continue;
-      json record;
-      try {
-        record = json::parse(line);
-      } catch (const json::exception& error) {
-        throw InputError(frames.string() + ":" + std::to_string(line_number) +
-                         ": not JSON: " + error.what());
-      }
+    internal::ForEachJsonLine(frames, [&by_frame](const json& record, const std::string& where) {
       if (!record.is_object() || !record["frame"].is_number_integer()) {
-        throw InputError(frames.string() + ":" + std::to_string(line_number) +
-                         ": not a frame record (no integer 'frame')");
+        throw InputError(where + ": not a frame record (no integer 'frame')");
       }
       if (record.value("tracked", false) && record["tracker_ms"].is_number()) {
         by_frame[record["frame"].get<int>()] = record["tracker_ms"].get<double>();
       }
-    }
+    });
   }
   return timings;
 }

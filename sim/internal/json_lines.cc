@@ -1,0 +1,39 @@
+#include "sim/internal/json_lines.h"
+
+#include <fstream>
+#include <iterator>
+#include <sstream>
+
+#include "sim/input_error.h"
+
+namespace handloop::sim::internal {
+
+std::string ReadWholeFile(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError("cannot read " + file.string());
+  std::string text(std::istreambuf_iterator<char>(in), {});
+  if (in.bad()) throw InputError("cannot read " + file.string());
+  return text;
+}
+
+void ForEachJsonLine(
+    const std::filesystem::path& file,
+    const std::function<void(const nlohmann::json& record, const std::string& where)>& visit) {
+  std::istringstream lines(ReadWholeFile(file));
+  std::string line;
+  int line_number = 0;
+  while (std::getline(lines, line)) {
+    ++line_number;
+    if (line.empty()) continue;
+    const std::string where = file.string() + ":" + std::to_string(line_number);
+    nlohmann::json record;
+    try {
+      record = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::exception& error) {
+      throw InputError(where + ": not JSON: " + error.what());
+    }
+    visit(record, where);
+  }
+}
+
+}  // namespace handloop::sim::internal

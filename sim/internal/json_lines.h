@@ -1,0 +1,24 @@
+// Reading the harness's text files: whole files and JSON lines, with every problem an
+// InputError naming the file (and line).
+#ifndef HANDLOOP_SIM_INTERNAL_JSON_LINES_H_
+#define HANDLOOP_SIM_INTERNAL_JSON_LINES_H_
+
+#include <filesystem>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace handloop::sim::internal {
+
+// The whole file; InputError "cannot read FILE".
+std::string ReadWholeFile(const std::filesystem::path& file);
+
+// Calls visit(record, "FILE:LINE") for each non-empty line, parsed; a line that is not
+// JSON is an InputError "FILE:LINE: not JSON: ...". visit may throw its own.
+void ForEachJsonLine(
+    const std::filesystem::path& file,
+    const std::function<void(const nlohmann::json& record, const std::string& where)>& visit);
+
+}  // namespace handloop::sim::internal
+
+#endif  // HANDLOOP_SIM_INTERNAL_JSON_LINES_H_
