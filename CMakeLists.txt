@@ -31,6 +31,12 @@ find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(PNG REQUIRED)
+# PCL (handloop dataset --pcd): its headers and two libraries, found directly. Debian's
+# PCLConfig.cmake asks VTK for every component, and VTK::mpi then needs MPI's targets.
+find_path(PCL_INCLUDE_DIR pcl/point_types.h PATH_SUFFIXES pcl-1.13 REQUIRED)
+find_library(PCL_COMMON_LIBRARY pcl_common REQUIRED)
+find_library(PCL_IO_LIBRARY pcl_io REQUIRED)
 
 include(GNUInstallDirs)
 

@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git
   libembree-dev libopencv-dev libeigen3-dev libassimp-dev libpcl-dev libvtk9-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev librandom123-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev librandom123-dev libpng-dev
 )
 
 if [ "$(id -u)" -eq 0 ]; then

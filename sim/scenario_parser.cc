@@ -100,32 +100,14 @@ void Parser::ParseHand(const YamlField& field, ScenarioHand* hand) const {
   }
   if (auto shape = field.Get("shape")) {
     if (!hand->mesh_file.empty()) shape->Fail("applies to the generated mesh only (mesh: default)");
-    for (const auto& [key, value] : shape->Entries()) {
-      const std::string text = value.Text();
-      AtField(value, [&] { SetShapeKey(key, text, &hand->shape); });
-      hand->shape_keys.push_back(key + "=" + text);
-    }
+    internal::ParseHandShape(*shape, &hand->shape, &hand->shape_keys);
   }
 }
 
 void Parser::ParseCamera(const YamlField& field, ScenarioCamera* camera) const {
   field.ExpectMap({"intrinsics", "path"});
   if (auto intrinsics = field.Get("intrinsics")) {
-    if (intrinsics->IsScalar()) {
-      intrinsics->Choice({"senz3d"});
-    } else {
-      // Keys not given keep the Senz3D value.
-      intrinsics->ExpectMap({"width", "height", "fx", "fy", "cx", "cy"});
-      CameraIntrinsics& k = camera->intrinsics;
-      camera->intrinsics_name = "custom";
-      if (auto v = intrinsics->Get("width")) k.width = v->Integer(16, 4096);
-      if (auto v = intrinsics->Get("height")) k.height = v->Integer(16, 4096);
-      if (auto v = intrinsics->Get("fx")) k.fx = v->PositiveNumber(1e5);
-      if (auto v = intrinsics->Get("fy")) k.fy = v->PositiveNumber(1e5);
-      if (auto v = intrinsics->Get("cx")) k.cx = v->Number(0.0, k.width);
-      if (auto v = intrinsics->Get("cy")) k.cy = v->Number(0.0, k.height);
-      if (!(k.cx <= k.width && k.cy <= k.height)) intrinsics->Fail("cx, cy must lie in the image");
-    }
+    internal::ParseIntrinsics(*intrinsics, &camera->intrinsics, &camera->intrinsics_name);
   }
   const auto path = field.Get("path");
   if (!path) return;
@@ -161,23 +143,7 @@ void Parser::ParseCamera(const YamlField& field, ScenarioCamera* camera) const {
 }
 
 void Parser::ParseSensor(const YamlField& field, ScenarioSensor* sensor) const {
-  field.ExpectMap({"profile", "set"});
-  std::string profile = "senz3d";
-  const auto profile_field = field.Get("profile");
-  if (profile_field) profile = profile_field->Text();
-  const std::vector<std::string> built_in = BuiltInSensorProfiles();
-  if (std::find(built_in.begin(), built_in.end(), profile) == built_in.end() &&
-      std::filesystem::is_regular_file(Resolve(profile))) {
-    profile = Resolve(profile).string();
-  }
-  AtField(profile_field ? *profile_field : field,
-          [&] { sensor->profile = LoadSensorProfile(profile); });
-  if (auto set = field.Get("set")) {
-    for (const auto& [key, value] : set->Entries()) {
-      const std::string text = value.Text();
-      AtField(value, [&] { SetSensorKey(key, text, &sensor->profile); });
-    }
-  }
+  sensor->profile = internal::ParseSensorProfile(field, folder_);
 }
 
 void Parser::ParseScene(const YamlField& field, Scenario* scenario) const {
@@ -312,5 +278,59 @@ Scenario LoadScenario(const std::filesystem::path& path) {
   if (file.bad()) throw InputError("cannot read scenario file '" + path.string() + "'");
   return ParseScenario(text, path.string());
 }
+
+namespace internal {
+
+void ParseHandShape(const YamlField& field, HandShape* shape, std::vector<std::string>* keys) {
+  for (const auto& [key, value] : field.Entries()) {
+    const std::string text = value.Text();
+    AtField(value, [&] { SetShapeKey(key, text, shape); });
+    keys->push_back(key + "=" + text);
+  }
+}
+
+void ParseIntrinsics(const YamlField& field, CameraIntrinsics* intrinsics, std::string* name) {
+  if (field.IsScalar()) {
+    field.Choice({"senz3d"});
+    return;
+  }
+  // Keys not given keep the Senz3D value.
+  field.ExpectMap({"width", "height", "fx", "fy", "cx", "cy"});
+  CameraIntrinsics& k = *intrinsics;
+  *name = "custom";
+  if (auto v = field.Get("width")) k.width = v->Integer(16, 4096);
+  if (auto v = field.Get("height")) k.height = v->Integer(16, 4096);
+  if (auto v = field.Get("fx")) k.fx = v->PositiveNumber(1e5);
+  if (auto v = field.Get("fy")) k.fy = v->PositiveNumber(1e5);
+  if (auto v = field.Get("cx")) k.cx = v->Number(0.0, k.width);
+  if (auto v = field.Get("cy")) k.cy = v->Number(0.0, k.height);
+  if (!(k.cx <= k.width && k.cy <= k.height)) field.Fail("cx, cy must lie in the image");
+}
+
+SensorProfile ParseSensorProfile(const YamlField& field, const std::filesystem::path& folder) {
+  field.ExpectMap({"profile", "set"});
+  std::string profile = "senz3d";
+  const auto profile_field = field.Get("profile");
+  if (profile_field) profile = profile_field->Text();
+  const std::vector<std::string> built_in = BuiltInSensorProfiles();
+  const std::filesystem::path file = std::filesystem::path(profile).is_absolute() || folder.empty()
+                                         ? std::filesystem::path(profile)
+                                         : folder / profile;
+  if (std::find(built_in.begin(), built_in.end(), profile) == built_in.end() &&
+      std::filesystem::is_regular_file(file)) {
+    profile = file.string();
+  }
+  SensorProfile loaded;
+  AtField(profile_field ? *profile_field : field, [&] { loaded = LoadSensorProfile(profile); });
+  if (auto set = field.Get("set")) {
+    for (const auto& [key, value] : set->Entries()) {
+      const std::string text = value.Text();
+      AtField(value, [&] { SetSensorKey(key, text, &loaded); });
+    }
+  }
+  return loaded;
+}
+
+}  // namespace internal
 
 }  // namespace handloop::sim

@@ -9,6 +9,9 @@ add_executable(handloop ${cli_sources})
 target_link_libraries(handloop PRIVATE handloop_sim handloop_tracker_adapter CLI11::CLI11 nlohmann_json::nlohmann_json
   opencv_imgproc opencv_imgcodecs)
 target_include_directories(handloop PRIVATE ${PROJECT_SOURCE_DIR})
+# PCL only for handloop dataset --pcd (tools/cli/dataset_pcd.cc).
+target_include_directories(handloop SYSTEM PRIVATE ${PCL_INCLUDE_DIR})
+target_link_libraries(handloop PRIVATE ${PCL_IO_LIBRARY} ${PCL_COMMON_LIBRARY})
 target_compile_definitions(handloop PRIVATE
   HANDLOOP_SOURCE_MESH_DIR="${PROJECT_SOURCE_DIR}/meshes"
   HANDLOOP_INSTALLED_MESH_DIR="${CMAKE_INSTALL_FULL_DATADIR}/handloop/meshes")

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -53,6 +54,16 @@ struct ScenarioContext {
 // the ramp (its value on entry is the default, shortened to half the window).
 void ParseWindow(const YamlField& field, const ScenarioContext& context, double* start_s,
                  double* end_s, double* ramp_s);
+
+// hand.shape: each KEY: VALUE through SetShapeKey, recorded as KEY=VALUE in keys.
+void ParseHandShape(const YamlField& field, HandShape* shape, std::vector<std::string>* keys);
+
+// camera.intrinsics: `senz3d`, or a map whose keys override the Senz3D's (name becomes
+// "custom").
+void ParseIntrinsics(const YamlField& field, CameraIntrinsics* intrinsics, std::string* name);
+
+// sensor: {profile: NAME or FILE (relative to folder), set: {KEY: VALUE}}.
+SensorProfile ParseSensorProfile(const YamlField& field, const std::filesystem::path& folder);
 
 // The `motion` map.
 void ParseMotion(const YamlField& field, const ScenarioContext& context, ScenarioMotion* motion);

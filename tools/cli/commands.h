@@ -30,6 +30,7 @@ Command AddSuiteCommand(CLI::App& parent);
 Command AddMergeCommand(CLI::App& parent);
 Command AddCompareCommand(CLI::App& parent);
 Command AddTrackCommand(CLI::App& parent);
+Command AddDatasetCommand(CLI::App& parent);
 
 // The tracker's KEY=VALUE settings as a help footer (run, suite, track).
 void AddTrackerKeysFooter(CLI::App* app);

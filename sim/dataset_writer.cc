@@ -1,0 +1,285 @@
+#include "sim/dataset_writer.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+
+#include "sim/hand_pose.h"
+#include "sim/input_error.h"
+#include "sim/internal/fnv1a.h"
+#include "sim/internal/json_lines.h"
+#include "sim/internal/png_writer.h"
+
+namespace handloop::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string ItemName(std::uint64_t index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "%08llu", static_cast<unsigned long long>(index));
+  return name;
+}
+
+std::string Checksum(const std::string& bytes) {
+  internal::Fnv1a64 hash;
+  hash.Bytes(bytes.data(), bytes.size());
+  return hash.Hex();
+}
+
+// Writes bytes to a temporary sibling, then renames it to path: path is whole or absent.
+void WriteAtomically(const fs::path& path, const std::string& bytes) {
+  const fs::path partial = path.parent_path() / ("." + path.filename().string() + ".partial-" +
+                                                 std::to_string(getpid()));
+  {
+    std::ofstream out(partial, std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) throw InputError("cannot write " + partial.string());
+  }
+  std::error_code error;
+  fs::rename(partial, path, error);
+  if (error) {
+    fs::remove(partial, error);
+    throw InputError("cannot write " + path.string());
+  }
+}
+
+json AnnotationJson(const DatasetConfig& config, const DatasetItem& item) {
+  const DatasetShape& shape = config.shapes[item.sample.shape];
+  json dofs = json::object();
+  for (int dof = 0; dof < kNumDofs; ++dof) {
+    dofs[std::string(GetDofInfo(dof).name)] = item.sample.scene.hand_pose.dofs[dof];
+  }
+  json camera = json::array(), pixels = json::array();
+  for (int k = 0; k < kNumKeypoints; ++k) {
+    const Eigen::Vector3d& p = item.truth.keypoints_camera[k];
+    camera.push_back({p.x(), p.y(), p.z()});
+    pixels.push_back({item.truth.keypoints_pixels[k].x(), item.truth.keypoints_pixels[k].y()});
+  }
+  const CameraIntrinsics& in = config.intrinsics;
+  const std::string name = ItemName(item.index);
+  return {
+      {"item", item.index},
+      {"depth", "depth/" + name + ".png"},
+      {"labels", "labels/" + name + ".png"},
+      {"shape", shape.keys},
+      {"side", item.sample.side == Side::kLeft ? "left" : "right"},
+      {"view", item.sample.egocentric ? "egocentric" : "desktop"},
+      {"pose", dofs},
+      {"keypoints_camera_mm", camera},
+      {"keypoints_pixels", pixels},
+      {"intrinsics",
+       {{"width", in.width},
+        {"height", in.height},
+        {"fx", in.fx},
+        {"fy", in.fy},
+        {"cx", in.cx},
+        {"cy", in.cy}}},
+      {"camera_from_world", json::array({{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}})},
+      {"sensor", json::parse(SensorProfileJson(config.sensor))},
+      {"units", "mm, rad; keypoints in the common 21-point order; world = camera frame"}};
+}
+
+// The dataset's identity in its directory; a second job must match it.
+void ClaimDirectory(const DatasetJob& job, const DatasetConfig& config) {
+  fs::create_directories(job.out);
+  const fs::path file = job.out / "dataset.json";
+  const json identity = {{"count", job.count}, {"seed", config.seed}, {"config", config.text}};
+  if (!fs::exists(file)) WriteAtomically(file, identity.dump(2) + "\n");
+  json existing;
+  try {
+    existing = json::parse(internal::ReadWholeFile(file));
+  } catch (const json::exception& error) {
+    throw InputError(file.string() + ": not JSON: " + error.what());
+  }
+  if (existing != identity) {
+    throw InputError(file.string() + ": '" + job.out.string() +
+                     "' holds a dataset of another config or count (count " +
+                     existing.value("count", json()).dump() + "); use a new --out");
+  }
+}
+
+fs::path ManifestPath(const fs::path& dir, int index, int count) {
+  return dir / "manifest" /
+         ("shard-" + std::to_string(index) + "-of-" + std::to_string(count) + ".jsonl");
+}
+
+// Items a shard manifest lists. A last line cut short by a kill is dropped (and the
+// file truncated to the lines before it).
+std::map<std::uint64_t, json> ReadManifest(const fs::path& file, bool repair) {
+  std::map<std::uint64_t, json> items;
+  if (!fs::exists(file)) return items;
+  const std::string text = internal::ReadWholeFile(file);
+  size_t start = 0, good_end = 0;
+  while (start < text.size()) {
+    const size_t end = text.find('\n', start);
+    if (end == std::string::npos) break;  // no newline: torn
+    try {
+      json line = json::parse(text.substr(start, end - start));
+      const std::uint64_t index = line.at("item").get<std::uint64_t>();
+      items[index] = std::move(line);
+    } catch (const json::exception&) {
+      throw InputError(file.string() + ": a damaged line in the middle (byte " +
+                       std::to_string(start) + ")");
+    }
+    start = good_end = end + 1;
+  }
+  if (good_end != text.size() && repair) fs::resize_file(file, good_end);
+  return items;
+}
+
+}  // namespace
+
+DatasetJobResult RunDatasetJob(const DatasetGenerator& generator, const DatasetJob& job) {
+  const auto start = std::chrono::steady_clock::now();
+  const DatasetConfig& config = generator.config();
+  if (job.shard_count < 1 || job.shard_index < 1 || job.shard_index > job.shard_count) {
+    throw InputError("--shard " + std::to_string(job.shard_index) + "/" +
+                     std::to_string(job.shard_count) + ": needs 1 <= K <= N");
+  }
+  ClaimDirectory(job, config);
+  for (const char* folder : {"depth", "labels", "annotations", "manifest"}) {
+    fs::create_directories(job.out / folder);
+  }
+  if (job.write_extra) fs::create_directories(job.out / job.extra_folder);
+  const fs::path manifest_path = ManifestPath(job.out, job.shard_index, job.shard_count);
+  const std::map<std::uint64_t, json> done = ReadManifest(manifest_path, /*repair=*/true);
+
+  std::vector<std::uint64_t> todo;
+  DatasetJobResult result;
+  for (std::uint64_t i = job.shard_index - 1; i < job.count; i += job.shard_count) {
+    ++result.shard_items;
+    if (done.count(i)) {
+      ++result.found;
+    } else {
+      todo.push_back(i);
+    }
+  }
+  const int manifest = ::open(manifest_path.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (manifest < 0) throw InputError("cannot write " + manifest_path.string());
+  std::mutex mutex;
+  std::atomic<size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::exception_ptr failure;
+  std::uint64_t finished = 0;
+  auto work = [&] {
+    DatasetGenerator::Worker worker = generator.MakeWorker();
+    DatasetItem item;
+    while (!stop) {
+      const size_t slot = next++;
+      if (slot >= todo.size()) return;
+      try {
+        worker.Make(todo[slot], &item);
+        const std::string name = ItemName(item.index);
+        const std::string depth = internal::EncodeGreyPng(item.depth, job.png_compression);
+        const std::string labels = internal::EncodeGreyPng(item.labels, job.png_compression);
+        const std::string annotation = AnnotationJson(config, item).dump() + "\n";
+        WriteAtomically(job.out / "depth" / (name + ".png"), depth);
+        WriteAtomically(job.out / "labels" / (name + ".png"), labels);
+        WriteAtomically(job.out / "annotations" / (name + ".json"), annotation);
+        json line = {
+            {"item", item.index},
+            {"depth", {{"path", "depth/" + name + ".png"}, {"fnv1a64", Checksum(depth)}}},
+            {"labels", {{"path", "labels/" + name + ".png"}, {"fnv1a64", Checksum(labels)}}},
+            {"annotation",
+             {{"path", "annotations/" + name + ".json"}, {"fnv1a64", Checksum(annotation)}}}};
+        if (job.write_extra) {
+          const fs::path extra = job.out / job.extra_folder / (name + job.extra_extension);
+          job.write_extra(item, extra);
+          line[job.extra_folder] = {{"path", job.extra_folder + "/" + name + job.extra_extension},
+                                    {"fnv1a64", Checksum(internal::ReadWholeFile(extra))}};
+        }
+        const std::string text = line.dump() + "\n";
+        std::lock_guard<std::mutex> lock(mutex);
+        // One write per line: a kill leaves the line whole or absent (or, at worst on
+        // a full disk, torn at the end, which a resumed run drops).
+        if (::write(manifest, text.data(), text.size()) != static_cast<ssize_t>(text.size())) {
+          throw InputError("cannot append to " + manifest_path.string());
+        }
+        ++result.made;
+        ++finished;
+        if (job.progress) job.progress(finished, todo.size());
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!failure) failure = std::current_exception();
+        stop = true;
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 1; t < std::max(1, job.threads); ++t) threads.emplace_back(work);
+  work();
+  for (std::thread& thread : threads) thread.join();
+  ::close(manifest);
+  if (failure) std::rethrow_exception(failure);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+DatasetSummary FinalizeDataset(const fs::path& dir, bool verify_files) {
+  const fs::path identity_file = dir / "dataset.json";
+  if (!fs::is_regular_file(identity_file)) {
+    throw InputError("'" + dir.string() + "': no dataset.json (not a dataset directory)");
+  }
+  const json identity = json::parse(internal::ReadWholeFile(identity_file));
+  const std::uint64_t count = identity.at("count").get<std::uint64_t>();
+  std::map<std::uint64_t, json> items;
+  std::map<std::uint64_t, fs::path> owner;
+  std::error_code error;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir / "manifest", error)) {
+    if (entry.path().extension() != ".jsonl") continue;
+    for (auto& [index, line] : ReadManifest(entry.path(), /*repair=*/false)) {
+      const auto [known, inserted] = owner.emplace(index, entry.path());
+      if (!inserted && items[index] != line) {
+        throw InputError("item " + std::to_string(index) + " differs between " +
+                         known->second.string() + " and " + entry.path().string());
+      }
+      items[index] = line;
+    }
+  }
+  std::string missing;
+  int missing_count = 0;
+  for (std::uint64_t i = 0; i < count; ++i) {
+    if (items.count(i)) continue;
+    if (++missing_count <= 10) missing += " " + std::to_string(i);
+  }
+  if (missing_count > 0) {
+    throw InputError("'" + dir.string() + "': " + std::to_string(missing_count) + " of " +
+                     std::to_string(count) + " items not made yet:" + missing +
+                     (missing_count > 10 ? " ..." : "") + " (run the missing shards)");
+  }
+  std::string manifest, annotations;
+  internal::Fnv1a64 sum;
+  for (std::uint64_t i = 0; i < count; ++i) {
+    const json& line = items[i];
+    for (const auto& [key, file] : line.items()) {
+      if (!file.is_object()) continue;
+      const std::string checksum = file.at("fnv1a64").get<std::string>();
+      sum.Text(checksum);
+      if (verify_files &&
+          Checksum(internal::ReadWholeFile(dir / file.at("path").get<std::string>())) != checksum) {
+        throw InputError((dir / file.at("path").get<std::string>()).string() +
+                         ": checksum does not match the manifest (damaged or changed)");
+      }
+    }
+    manifest += line.dump() + "\n";
+    annotations +=
+        internal::ReadWholeFile(dir / line.at("annotation").at("path").get<std::string>());
+  }
+  WriteAtomically(dir / "manifest.jsonl", manifest);
+  WriteAtomically(dir / "annotations.jsonl", annotations);
+  return {count, sum.Hex()};
+}
+
+}  // namespace handloop::sim

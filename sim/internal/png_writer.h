@@ -1,0 +1,22 @@
+// Grey PNG encoding through libpng, for the dataset writer's hot loop.
+//
+// cv::imencode spends several milliseconds on a 320x240 16-bit image whatever the
+// compression level (its filter heuristics and byte-wise output). Here level 0 stores
+// the rows as they are (no filter, stored deflate blocks: about 0.5 ms per item's two
+// images), and levels 1-9 use the Up filter with run-length deflate, the fastest
+// combination that still compresses depth well (about 40 KB instead of 150 KB, at
+// several milliseconds). Every output is a standard PNG any reader decodes exactly.
+#ifndef HANDLOOP_SIM_INTERNAL_PNG_WRITER_H_
+#define HANDLOOP_SIM_INTERNAL_PNG_WRITER_H_
+
+#include <opencv2/core.hpp>
+#include <string>
+
+namespace handloop::sim::internal {
+
+// image: CV_8UC1 or CV_16UC1. Throws InputError if libpng fails.
+std::string EncodeGreyPng(const cv::Mat& image, int compression_level);
+
+}  // namespace handloop::sim::internal
+
+#endif  // HANDLOOP_SIM_INTERNAL_PNG_WRITER_H_
