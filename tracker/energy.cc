@@ -7,11 +7,17 @@ Energy::Energy(const HandModel& model, const CameraIntrinsics& intrinsics,
                double exponent_cutoff, const EnergyOptions& options)
     : model_(model),
       weights_(weights),
+      options_(options),
       similarity_(intrinsics, std::move(factor), exponent_cutoff, options.exclusivity,
                   options.surface_depth_scale),
       collision_(model, options.collision_sigma_scale, options.collision_contact),
       coupling_(options.coupling_ratio),
       abduction_flexion_(options.abduction_reduction) {}
+
+void Energy::SetModel(const HandModel& model) {
+  model_ = model;
+  collision_ = CollisionTerm(model, options_.collision_sigma_scale, options_.collision_contact);
+}
 
 EnergySettings PaperEnergy() { return EnergySettings(); }
 

@@ -70,6 +70,10 @@ class Energy {
          double exponent_cutoff = 12.0, const EnergyOptions& options = {});
 
   void SetImage(std::vector<ImageGaussian> image) { similarity_.SetImage(std::move(image)); }
+  // Replaces the model (E_col's pairs and normalization with it); keeps the image and
+  // the smoothness history, so a per-user fit scores many models on one frame without
+  // rebuilding the image's index each time.
+  void SetModel(const HandModel& model);
   SmoothnessTerm& smoothness() { return smoothness_; }
   const HandModel& model() const { return model_; }
   const SimilarityTerm& similarity() const { return similarity_; }
@@ -84,6 +88,7 @@ class Energy {
  private:
   HandModel model_;
   EnergyWeights weights_;
+  EnergyOptions options_;
   SimilarityTerm similarity_;
   CollisionTerm collision_;
   JointLimitTerm limits_;

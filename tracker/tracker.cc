@@ -183,21 +183,28 @@ struct Tracker::State {
   // Collects the first good frames; once there are enough, refits the model.
   void FitHand(TrackResult* result) {
     if (!config.hand_fit.enabled || fitted || result->status == TrackingStatus::kLost) return;
-    fit_frames.push_back({gaussians.gaussians, result->pose});
+    fit_frames.push_back({gaussians.gaussians, result->pose, std::nullopt});
     if (static_cast<int>(fit_frames.size()) < config.hand_fit.frames) return;
     const Clock::time_point start = Clock::now();
-    const HandFitResult fit = FitHandScales(
-        DefaultHandModel(), intrinsics, fit_frames, config.hand_fit,
-        {config.weights, config.energy_options}, config.exponent_cutoff, config.optimizer);
+    // The fit re-initializes on the last frame (this one).
+    fit_frames.back().blob =
+        FindNearestBlob(gaussians.filtered, intrinsics, config.initialization.min_blob_pixels);
+    const HandFitResult fit =
+        FitHandScales(DefaultHandModel(), intrinsics, fit_frames, config.hand_fit,
+                      {config.weights, config.energy_options}, config.exponent_cutoff,
+                      config.optimizer, config.initialization);
     model = fit.model;
     scales = fit.scales;
     MakeEnergies();
     SetImage();
-    const size_t n = fit.poses.size();
-    previous = fit.poses[n - 1];
-    before_previous = n > 1 ? fit.poses[n - 2] : previous;
+    // The fit's last pose (on this frame) for the fitted model, a few more iterations.
+    Energy& energy = energies[0];
+    energy.smoothness().ClearHistory();
+    OptimizerResult best = MaximizeEnergy(energy, fit.poses.back(), config.optimizer);
+    result->counters.iterations += best.iterations;
+    previous = before_previous = best.pose;
     result->pose = previous;
-    result->energy = energies[0].Evaluate(previous, nullptr);
+    result->energy = best.energy;
     result->counters.evaluations += fit.evaluations;
     fitted = true;
     fit_frames.clear();

@@ -137,6 +137,9 @@ const std::vector<Key>& Keys() {
                         [](C& c) { return &c.hand_fit.rounds; }));
     k.push_back(Integer("fit_pose_iterations", 0, 100, "pose iterations per fit candidate",
                         [](C& c) { return &c.hand_fit.pose_iterations; }));
+    k.push_back(Boolean("fit_retrack",
+                        "re-track the fit's frames with the model found and search around it",
+                        [](C& c) { return &c.hand_fit.retrack; }));
     k.push_back(
         Integer("threads", 1, 64, "threads for the particles", [](C& c) { return &c.threads; }));
     return k;

@@ -51,6 +51,9 @@ struct HandFitConfig {
   int steps = 9;
   int rounds = 2;           // passes over the three scales
   int pose_iterations = 5;  // optimizer iterations per frame and candidate
+  // Then track the frames again with the model found (the first one initialized from
+  // its blob) and search once more around it (tracker/hand_fitting.h).
+  bool retrack = true;
 };
 
 struct TrackerConfig {

@@ -1,13 +1,15 @@
 // Per-user hand fitting on depth of simulated hands of other sizes: the fitted length
-// scale must move toward the hand's. (Tracking accuracy with the fitted model is
-// printed, not asserted: the fitted sigma scale is still biased high, see
-// tracker/README.md.)
+// scale must move toward the hand's, and the rest of the sequence must be tracked
+// more accurately with the fitted model than with the default one (both measured
+// here, on the same frames).
 #include "tracker/hand_fitting.h"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <iostream>
+#include <limits>
+#include <memory>
 
 #include "tests/tracker/simulated_frames.h"
 #include "tracker/tracker.h"
@@ -70,6 +72,8 @@ TEST(HandFittingTest, SmallHandGetsASmallerModel) {
   shape.finger_thickness = 0.85;
   const FitOutcome outcome = TrackWithAndWithoutFitting(shape);
   EXPECT_LT(outcome.scales.length, 1.0);
+  EXPECT_LT(outcome.scales.sigma, 1.0);
+  EXPECT_LT(outcome.error_fitted, outcome.error_default);
 }
 
 TEST(HandFittingTest, LargeHandGetsALargerModel) {
@@ -79,17 +83,52 @@ TEST(HandFittingTest, LargeHandGetsALargerModel) {
   shape.finger_thickness = 1.15;
   const FitOutcome outcome = TrackWithAndWithoutFitting(shape);
   EXPECT_GT(outcome.scales.length, 1.0);
+  EXPECT_GT(outcome.scales.sigma, 1.0);
+  EXPECT_LT(outcome.error_fitted, outcome.error_default);
+}
+
+// The fit's frame score is the normalized correlation of the image and the projected
+// model: unchanged when every image Gaussian counts twice (the image's mass doubled),
+// where equation 2's E_sim and a Dice-like score both change.
+TEST(HandFittingTest, FrameScoreDoesNotDependOnTheImagesMass) {
+  const sim::HandRig& rig = DefaultRig();
+  sim::SimulatedCamera camera(rig, sim::CameraIntrinsics(),
+                              sim::LoadSensorProfile("senz3d").parameters, 5);
+  const sim::SceneState scene = NamedPoseScene("relaxed");
+  sim::CapturedFrame frame;
+  camera.Capture(scene, 0, 0.0, &frame);
+  const std::vector<ImageGaussian> image =
+      ComputeDepthGaussians(frame.sensor.depth, DepthGaussiansConfig()).gaussians;
+  std::vector<ImageGaussian> doubled = image;
+  doubled.insert(doubled.end(), image.begin(), image.end());
+  const HandModel model = DefaultHandModel();
+  const Pose pose = TrackerPose(scene.hand_pose);
+  const auto energy_on = [&](const std::vector<ImageGaussian>& gaussians) {
+    Energy energy(model, CameraIntrinsics(), std::make_shared<DepthSimilarityFactor>(),
+                  EnergyWeights(), std::numeric_limits<double>::infinity());
+    energy.SetImage(gaussians);
+    return energy;
+  };
+  Energy single = energy_on(image);
+  Energy twice = energy_on(doubled);
+  EnergyParts parts_single, parts_twice;
+  single.Evaluate(pose, nullptr, &parts_single);
+  twice.Evaluate(pose, nullptr, &parts_twice);
+  EXPECT_NEAR(parts_twice.similarity, 0.5 * parts_single.similarity, 1e-9);
+  EXPECT_GT(parts_single.similarity, 0.1);
+  EXPECT_NEAR(HandFitFrameScore(single, CameraIntrinsics(), pose),
+              HandFitFrameScore(twice, CameraIntrinsics(), pose), 1e-9);
 }
 
 TEST(HandFittingTest, RefusesNoFramesAndABadRange) {
   const HandModel model = DefaultHandModel();
   HandFitConfig config;
-  EXPECT_THROW(
-      FitHandScales(model, CameraIntrinsics(), {}, config, PaperEnergy(), 12.0, OptimizerConfig()),
-      std::invalid_argument);
+  EXPECT_THROW(FitHandScales(model, CameraIntrinsics(), {}, config, PaperEnergy(), 12.0,
+                             OptimizerConfig(), InitializationConfig()),
+               std::invalid_argument);
   config.min_scale = 1.3;
   EXPECT_THROW(FitHandScales(model, CameraIntrinsics(), {HandFitFrame()}, config, PaperEnergy(),
-                             12.0, OptimizerConfig()),
+                             12.0, OptimizerConfig(), InitializationConfig()),
                std::invalid_argument);
 }
 
