@@ -10,13 +10,22 @@ namespace {
 
 bool Adjacent(int a, int b) { return a == b || JointParent(a) == b || JointParent(b) == a; }
 
+// Whether one joint is on the thumb and the other on a finger.
+bool ThumbAndFinger(int a, int b) {
+  const int fa = JointFinger(a), fb = JointFinger(b);
+  return (fa == 0 && fb > 0) || (fb == 0 && fa > 0);
+}
+
 }  // namespace
 
-CollisionTerm::CollisionTerm(const HandModel& model, double sigma_scale, double contact)
-    : sigma_scale_squared_(sigma_scale * sigma_scale), contact_(contact) {
+CollisionTerm::CollisionTerm(const HandModel& model, double sigma_scale, double contact,
+                             double thumb_contact_scale)
+    : sigma_scale_squared_(sigma_scale * sigma_scale) {
   if (!(sigma_scale > 0.0) || !std::isfinite(sigma_scale) || !(contact >= 0.0) ||
-      !std::isfinite(contact)) {
-    throw std::invalid_argument("CollisionTerm: sigma_scale must be > 0 and contact >= 0");
+      !std::isfinite(contact) || !(thumb_contact_scale > 0.0) ||
+      !std::isfinite(thumb_contact_scale)) {
+    throw std::invalid_argument(
+        "CollisionTerm: sigma_scale must be > 0, contact >= 0 and thumb_contact_scale > 0");
   }
   const std::vector<ModelGaussian>& gaussians = model.gaussians;
   for (size_t p = 0; p < gaussians.size(); ++p) {
@@ -27,8 +36,11 @@ CollisionTerm::CollisionTerm(const HandModel& model, double sigma_scale, double 
         // pose).
         const double sa = sigma_scale_squared_ * gaussians[p].sigma * gaussians[p].sigma;
         const double sb = sigma_scale_squared_ * gaussians[q].sigma * gaussians[q].sigma;
-        const double touch = contact_ * (gaussians[p].sigma + gaussians[q].sigma);
-        allowed_.push_back(contact_ > 0.0 ? Overlap3d(sa, sb, touch * touch) : 0.0);
+        const double pair_contact = ThumbAndFinger(gaussians[p].joint, gaussians[q].joint)
+                                        ? contact * thumb_contact_scale
+                                        : contact;
+        const double touch = pair_contact * (gaussians[p].sigma + gaussians[q].sigma);
+        allowed_.push_back(pair_contact > 0.0 ? Overlap3d(sa, sb, touch * touch) : 0.0);
       }
     }
   }
@@ -59,7 +71,8 @@ double CollisionTerm::Evaluate(const EnergyState& state, PoseGradient* gradient,
     const double sb = sigma_scale_squared_ * b.sigma * b.sigma;
     const Eigen::Vector3d difference = a.center - b.center;
     const double overlap = Overlap3d(sa, sb, difference.squaredNorm());
-    if (overlap <= allowed_[pair] && contact_ > 0.0) continue;
+    // Without contact the allowance is 0 and every pair with any overlap counts.
+    if (overlap <= allowed_[pair]) continue;
     sum += overlap - allowed_[pair];
     if (gradient) {
       const Eigen::Vector3d d_a = -overlap / (sa + sb) * difference;

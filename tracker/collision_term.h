@@ -25,9 +25,16 @@ class CollisionTerm : public EnergyTerm {
   // (contact 1), or pressed into each other by up to 1 - contact of their radii, cost
   // nothing: skin touches skin in a fist (tips on the palm, the thumb over the middle
   // phalanges, fingers side by side), and a Gaussian's tails overlap well before its
-  // sphere touches. 0: the paper's plain overlap. Not in the paper. Throws
-  // std::invalid_argument unless sigma_scale > 0 and contact >= 0.
-  explicit CollisionTerm(const HandModel& model, double sigma_scale = 1.0, double contact = 0.0);
+  // sphere touches. 0: the paper's plain overlap. Not in the paper.
+  // thumb_contact_scale: pairs of a thumb Gaussian and a finger Gaussian use contact
+  // times this instead: a thumb pressing on the fingers (fist, grasp) flattens its pulp
+  // and theirs further than skin elsewhere (measured on the simulator's fist: its mesh
+  // sinks the thumb 7 mm into the middle finger's distal phalanx, so plain contact
+  // penalizes the true pose and pushes the middle knuckle open by 18 degrees).
+  // Throws std::invalid_argument unless sigma_scale > 0, contact >= 0 and
+  // thumb_contact_scale > 0.
+  explicit CollisionTerm(const HandModel& model, double sigma_scale = 1.0, double contact = 0.0,
+                         double thumb_contact_scale = 1.0);
 
   double Evaluate(const EnergyState& state, PoseGradient* gradient,
                   EnergyCounters* counters) const override;
@@ -39,7 +46,6 @@ class CollisionTerm : public EnergyTerm {
   std::vector<std::pair<int, int>> pairs_;  // Gaussian indices p < q that may collide
   double normalization_ = 1.0;
   double sigma_scale_squared_ = 1.0;
-  double contact_ = 0.0;
   std::vector<double> allowed_;  // per pair: D_pq at contact (0 without contact)
 };
 

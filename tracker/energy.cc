@@ -10,13 +10,15 @@ Energy::Energy(const HandModel& model, const CameraIntrinsics& intrinsics,
       options_(options),
       similarity_(intrinsics, std::move(factor), exponent_cutoff, options.exclusivity,
                   options.surface_depth_scale),
-      collision_(model, options.collision_sigma_scale, options.collision_contact),
+      collision_(model, options.collision_sigma_scale, options.collision_contact,
+                 options.collision_thumb_contact_scale),
       coupling_(options.coupling_ratio),
       abduction_flexion_(options.abduction_reduction) {}
 
 void Energy::SetModel(const HandModel& model) {
   model_ = model;
-  collision_ = CollisionTerm(model, options_.collision_sigma_scale, options_.collision_contact);
+  collision_ = CollisionTerm(model, options_.collision_sigma_scale, options_.collision_contact,
+                             options_.collision_thumb_contact_scale);
 }
 
 EnergySettings PaperEnergy() { return EnergySettings(); }
@@ -29,6 +31,7 @@ EnergySettings AnatomicalEnergy() {
   settings.options.exclusivity.cap_scale = 0.5;
   settings.options.exclusivity.sharpness = 4.0;
   settings.options.collision_contact = 1.0;
+  settings.options.collision_thumb_contact_scale = 0.7;
   settings.options.collision_sigma_scale = 1.0;
   settings.options.surface_depth_scale = 1.0;
   return settings;

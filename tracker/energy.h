@@ -30,12 +30,13 @@ struct EnergyWeights {
 
 // The terms' parameters other than weights; the defaults are the paper's energy.
 struct EnergyOptions {
-  ExclusivityConfig exclusivity;       // E_sim's soft exclusivity (off: cap_scale 0)
-  double surface_depth_scale = 1.0;    // k in E_sim's d_p = z - k sigma_h
-  double collision_sigma_scale = 1.0;  // E_col's sigmas, times the model's
-  double collision_contact = 0.0;      // E_col counts overlap beyond contact (0: all)
-  double coupling_ratio = 2.0 / 3.0;   // E_cpl's DIP / PIP ratio
-  double abduction_reduction = 0.8;    // E_abf's share c of the limit full flexion takes
+  ExclusivityConfig exclusivity;               // E_sim's soft exclusivity (off: cap_scale 0)
+  double surface_depth_scale = 1.0;            // k in E_sim's d_p = z - k sigma_h
+  double collision_sigma_scale = 1.0;          // E_col's sigmas, times the model's
+  double collision_contact = 0.0;              // E_col counts overlap beyond contact (0: all)
+  double collision_thumb_contact_scale = 1.0;  // thumb-finger pairs: contact times this
+  double coupling_ratio = 2.0 / 3.0;           // E_cpl's DIP / PIP ratio
+  double abduction_reduction = 0.8;            // E_abf's share c of the limit full flexion takes
 };
 
 struct EnergySettings {
@@ -46,9 +47,9 @@ struct EnergySettings {
 // The paper's energy: the defaults.
 EnergySettings PaperEnergy();
 // The best measured on the simulator's named poses (tests/tracker/convergence_test.cc:
-// 11 of 12 converge against 4, the sweep 85 / 96 runs against 53): w_c 3, w_cpl 0.3,
-// w_abf 0.3, exclusivity cap 0.5 (sharpness 4), collisions beyond contact 1.0, the
-// other options the paper's.
+// 11 of 12 converge against 4, the sweep 256 / 288 runs against 252 without the thumb
+// contact): w_c 3, w_cpl 0.3, w_abf 0.3, exclusivity cap 0.5 (sharpness 4), collisions
+// beyond contact 1.0 (0.7 between thumb and fingers), the other options the paper's.
 EnergySettings AnatomicalEnergy();
 
 struct EnergyParts {

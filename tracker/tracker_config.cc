@@ -84,6 +84,9 @@ const std::vector<Key>& Keys() {
     k.push_back(Real("collision_contact", 0, 3,
                      "E_col counts overlap beyond spheres at this x touching, 0: all",
                      [](C& c) { return &c.energy_options.collision_contact; }));
+    k.push_back(Real("collision_thumb_contact_scale", 0.1, 3,
+                     "collision_contact between thumb and finger Gaussians, times this",
+                     [](C& c) { return &c.energy_options.collision_thumb_contact_scale; }));
     k.push_back(Real("coupling_ratio", 0, 2, "E_cpl's DIP / PIP flexion ratio",
                      [](C& c) { return &c.energy_options.coupling_ratio; }));
     k.push_back(Real("abduction_reduction", 0, 1, "share of the MCP abduction limit lost at 90 deg",

@@ -43,16 +43,19 @@ struct InitializationConfig {
 struct HandFitConfig {
   // Per-user hand model (paper section 6): after fit_frames frames of tracking, a
   // greedy search over length, width and sigma scale, each over `steps` values evenly
-  // in [min_scale, max_scale], maximizing equation 2 summed over those frames.
+  // in [min_scale, max_scale], maximizing a normalized equation 2 summed over those
+  // frames (tracker/hand_fitting.h).
   bool enabled = false;
-  int frames = 5;
+  // 3 frames at 15 pose iterations per candidate: smoother scores than 5 frames at 5
+  // (consecutive frames add little), about 1.5 times the evaluations.
+  int frames = 3;
   double min_scale = 0.8;
   double max_scale = 1.2;
   int steps = 9;
-  int rounds = 2;           // passes over the three scales
-  int pose_iterations = 5;  // optimizer iterations per frame and candidate
-  // Then track the frames again with the model found (the first one initialized from
-  // its blob) and search once more around it (tracker/hand_fitting.h).
+  int rounds = 2;            // passes over the three scales
+  int pose_iterations = 15;  // optimizer iterations per frame and candidate
+  // Then re-initialize the last frame with the model found, from its blob, and search
+  // once more around it from that pose (tracker/hand_fitting.h).
   bool retrack = true;
 };
 

@@ -47,6 +47,7 @@ TEST(ConvergenceSweep, DISABLED_AllPoses) {
   options.coupling_ratio = Env("CPL_RATIO", options.coupling_ratio);
   options.abduction_reduction = Env("ABF_C", options.abduction_reduction);
   options.collision_contact = Env("COL_CONTACT", options.collision_contact);
+  options.collision_thumb_contact_scale = Env("THUMB_C", options.collision_thumb_contact_scale);
   options.surface_depth_scale = Env("DEPTH_K", options.surface_depth_scale);
   options.collision_sigma_scale = Env("COL_SCALE", options.collision_sigma_scale);
   options.exclusivity.cap_scale = Env("EXCL_CAP", options.exclusivity.cap_scale);
@@ -55,6 +56,11 @@ TEST(ConvergenceSweep, DISABLED_AllPoses) {
   const int seeds = static_cast<int>(Env("SEEDS", 4));
   OptimizerConfig config;
   config.iterations = 30;
+  config.joint_step = Env("JOINT_STEP", config.joint_step);
+  config.global_rotation_step = Env("ROT_STEP", config.global_rotation_step);
+  config.translation_step_mm = Env("TRANS_STEP", config.translation_step_mm);
+  config.grow = Env("GROW", config.grow);
+  config.shrink = Env("SHRINK", config.shrink);
   const std::vector<std::string> poses = {"open",    "relaxed", "count_5", "tiger_grasp",
                                           "count_1", "count_2", "count_3", "count_4",
                                           "fist",    "pinch",   "point",   "v_sign"};
@@ -120,7 +126,8 @@ TEST(ConvergenceSweep, DISABLED_AllPoses) {
     }
     if (Env("DEBUG", 0) > 1) {
       // The collision pairs at the truth and at the pose found, largest first.
-      CollisionTerm collision(model, collision_scale, options.collision_contact);
+      CollisionTerm collision(model, collision_scale, options.collision_contact,
+                              options.collision_thumb_contact_scale);
       for (const Pose* pose : std::vector<const Pose*>{&truth, &from_truth.pose}) {
         const auto posed = PoseGaussians(model, ForwardKinematics(model.skeleton, *pose));
         std::vector<std::pair<double, std::pair<int, int>>> list;
@@ -138,6 +145,38 @@ TEST(ConvergenceSweep, DISABLED_AllPoses) {
                       posed[q].joint, posed[q].label, list[i].first);
         }
         std::printf("\n");
+      }
+    }
+    if (Env("SCAN", 0) > 0) {
+      // E along single finger DOFs through the truth.
+      for (int dof : {kRingMcpFlex, kRingPipFlex, kPinkyMcpFlex, kPinkyPipFlex, kMiddleMcpFlex,
+                      kIndexMcpFlex}) {
+        std::printf("  scan %-16.*s", static_cast<int>(GetDofInfo(dof).name.size()),
+                    GetDofInfo(dof).name.data());
+        for (int deg = -30; deg <= 30; deg += 5) {
+          Pose moved = truth;
+          moved[dof] += deg * M_PI / 180.0;
+          EnergyParts e;
+          energy.Evaluate(moved, nullptr, &e);
+          std::printf(" %+d:%.4f", deg, e.total);
+        }
+        std::printf("\n");
+      }
+    }
+    if (Env("DEBUG", 0) > 2) {
+      // Pairs pressed into each other at the truth: centre distance against the sum of
+      // the radii.
+      CollisionTerm collision(model, collision_scale, options.collision_contact,
+                              options.collision_thumb_contact_scale);
+      const auto posed = PoseGaussians(model, ForwardKinematics(model.skeleton, truth));
+      for (const auto& [p, q] : collision.pairs()) {
+        const double d = (posed[p].center - posed[q].center).norm();
+        const double r = posed[p].sigma + posed[q].sigma;
+        if (d < r) {
+          std::printf("  pressed %d(j%d s%.1f)-%d(j%d s%.1f): d %.1f r %.1f depth %.1f\n", p,
+                      posed[p].joint, posed[p].sigma, q, posed[q].joint, posed[q].sigma, d, r,
+                      r - d);
+        }
       }
     }
     {
@@ -160,8 +199,63 @@ TEST(ConvergenceSweep, DISABLED_AllPoses) {
           start[dof] += sign() * (10.0 + 10.0 * uniform()) * M_PI / 180.0;
         }
       }
-      const double after = error(MaximizeEnergy(energy, start, config).pose);
-      std::printf(" test %5.2f->%5.2f |", error(start), after);
+      const OptimizerResult test_result = MaximizeEnergy(energy, start, config);
+      const double after = error(test_result.pose);
+      std::printf(" test %5.2f->%5.2f (E %.4f) |", error(start), after, test_result.energy);
+      if (Env("DEBUG", 0) > 0) {
+        std::printf("\n  test start: ");
+        for (int dof = 0; dof < kNumDofs; ++dof) {
+          const double d = start[dof] - truth[dof];
+          std::printf(" %.*s %.1f", static_cast<int>(GetDofInfo(dof).name.size()),
+                      GetDofInfo(dof).name.data(), dof < 3 ? d : d * 180.0 / M_PI);
+        }
+        std::printf("\n  test result:");
+        for (int dof = 0; dof < kNumDofs; ++dof) {
+          const double d = test_result.pose[dof] - truth[dof];
+          std::printf(" %.*s %.1f", static_cast<int>(GetDofInfo(dof).name.size()),
+                      GetDofInfo(dof).name.data(), dof < 3 ? d : d * 180.0 / M_PI);
+        }
+        const auto keypoints = ForwardKinematics(model.skeleton, test_result.pose).Keypoints();
+        // The energy with one finger's DOFs (or the global ones) put back to the truth.
+        std::printf("\n  E with truth for:");
+        const char* names[] = {"global", "thumb", "index", "middle", "ring", "pinky"};
+        for (int part = 0; part < 6; ++part) {
+          Pose moved = test_result.pose;
+          const int first = part == 0 ? 0 : kThumbCmcFlex + 4 * (part - 1);
+          const int count = part == 0 ? 6 : 4;
+          for (int dof = first; dof < first + count; ++dof) moved[dof] = truth[dof];
+          EnergyParts a, b;
+          energy.Evaluate(test_result.pose, nullptr, &a);
+          energy.Evaluate(moved, nullptr, &b);
+          std::printf(" %s %+.4f (sim %+.4f col %+.4f cpl %+.4f abf %+.4f)", names[part],
+                      b.total - a.total, b.similarity - a.similarity, b.collision - a.collision,
+                      b.coupling - a.coupling, b.abduction_flexion - a.abduction_flexion);
+        }
+        if (Env("PERG", 0) > 0) {
+          // E_sim of each model Gaussian alone (no exclusivity), truth against result.
+          std::printf("\n  per Gaussian (result - truth):");
+          for (size_t g = 0; g < model.gaussians.size(); ++g) {
+            HandModel one = model;
+            one.gaussians = {model.gaussians[g]};
+            Energy single(one, intrinsics, std::make_shared<DepthSimilarityFactor>(),
+                          EnergyWeights(), 12.0, EnergyOptions());
+            single.SetImage(
+                ComputeDepthGaussians(frame.sensor.depth, DepthGaussiansConfig()).gaussians);
+            EnergyParts a, b;
+            single.Evaluate(truth, nullptr, &a);
+            single.Evaluate(test_result.pose, nullptr, &b);
+            if (std::abs(b.similarity - a.similarity) > 0.0005) {
+              std::printf(" g%zu(j%d) %+.4f", g, model.gaussians[g].joint,
+                          b.similarity - a.similarity);
+            }
+          }
+        }
+        std::printf("\n  tip errors:");
+        for (int tip : {4, 8, 12, 16, 20}) {
+          std::printf(" %.1f", (keypoints[tip] - true_keypoints[tip]).norm());
+        }
+        std::printf("\n");
+      }
       test_passed += after < 8.0;
     }
     for (int seed = 0; seed < seeds; ++seed) {

@@ -155,6 +155,7 @@ TEST_F(EnergyGradientTest, CollisionOnShrunkenSigmas) {
 TEST_F(EnergyGradientTest, CollisionBeyondContact) {
   CheckTerm(CollisionTerm(model_, 1.0, 1.0), "E_col (contact 1)");
   CheckTerm(CollisionTerm(model_, 0.7, 0.8), "E_col (0.7 sigma, contact 0.8)");
+  CheckTerm(CollisionTerm(model_, 1.0, 1.0, 0.7), "E_col (contact 1, thumb 0.7)");
 }
 
 TEST_F(EnergyGradientTest, JointLimits) {
@@ -205,6 +206,9 @@ TEST(EnergyOptionsTest, BadOptionsAreRefused) {
   EXPECT_THROW(Energy(model, CameraIntrinsics(), factor, {}, 12.0, options), std::invalid_argument);
   options = EnergyOptions();
   options.collision_contact = -1.0;
+  EXPECT_THROW(Energy(model, CameraIntrinsics(), factor, {}, 12.0, options), std::invalid_argument);
+  options = EnergyOptions();
+  options.collision_thumb_contact_scale = 0.0;
   EXPECT_THROW(Energy(model, CameraIntrinsics(), factor, {}, 12.0, options), std::invalid_argument);
   options = EnergyOptions();
   options.exclusivity.sharpness = 0.0;

@@ -378,3 +378,29 @@ TEST(HandModel, ScaledModelFitsTheSimulatorsHandOfThatSize) {
 
 }  // namespace
 }  // namespace handloop::tracker
+
+namespace handloop::tracker {
+namespace {
+
+// Diagnostic (disabled): for each Gaussian, the signed distance of the mesh vertices
+// nearest to it (negative: the sphere reaches beyond the mesh there).
+TEST(HandModel, DISABLED_PerGaussianFit) {
+  const sim::HandRig& rig = SimRig(sim::Side::kRight);
+  const HandModel model = DefaultHandModel();
+  const std::vector<PosedGaussian> spheres =
+      PoseGaussians(model, ForwardKinematics(model.skeleton, Pose::Zero()));
+  std::vector<double> sum(spheres.size()), lo(spheres.size(), 1e9);
+  std::vector<int> n(spheres.size());
+  for (const Eigen::Vector3f& v : rig.mesh.vertices) {
+    const UnionDistance d = DistanceToSpheres(spheres, v.cast<double>());
+    sum[d.nearest] += d.distance;
+    lo[d.nearest] = std::min(lo[d.nearest], d.distance);
+    ++n[d.nearest];
+  }
+  for (size_t i = 0; i < spheres.size(); ++i) {
+    std::printf("g%zu j%d s%.1f: n %d mean signed %.2f min %.2f\n", i, spheres[i].joint,
+                spheres[i].sigma, n[i], sum[i] / std::max(1, n[i]), lo[i]);
+  }
+}
+}  // namespace
+}  // namespace handloop::tracker

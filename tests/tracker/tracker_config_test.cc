@@ -49,6 +49,7 @@ TEST(TrackerConfigTest, EnergyKeysSetTheAnatomicalEnergy) {
                                                      {"exclusivity_cap", "0.5"},
                                                      {"exclusivity_sharpness", "4"},
                                                      {"collision_contact", "1"},
+                                                     {"collision_thumb_contact_scale", "0.7"},
                                                      {"collision_sigma_scale", "1"},
                                                      {"surface_depth_scale", "1"},
                                                      {"coupling_ratio", "0.6666666666666666"},
@@ -61,6 +62,7 @@ TEST(TrackerConfigTest, EnergyKeysSetTheAnatomicalEnergy) {
   EXPECT_EQ(o.exclusivity.cap_scale, anatomical.options.exclusivity.cap_scale);
   EXPECT_EQ(o.exclusivity.sharpness, anatomical.options.exclusivity.sharpness);
   EXPECT_EQ(o.collision_contact, anatomical.options.collision_contact);
+  EXPECT_EQ(o.collision_thumb_contact_scale, anatomical.options.collision_thumb_contact_scale);
   EXPECT_EQ(o.collision_sigma_scale, anatomical.options.collision_sigma_scale);
   EXPECT_EQ(o.surface_depth_scale, anatomical.options.surface_depth_scale);
   EXPECT_NEAR(o.coupling_ratio, anatomical.options.coupling_ratio, 1e-15);
@@ -71,6 +73,9 @@ TEST(TrackerConfigTest, EnergyKeysSetTheAnatomicalEnergy) {
   EXPECT_EQ(defaults.weights.abduction_flexion, 0.0);
   EXPECT_EQ(defaults.energy_options.exclusivity.cap_scale, 0.0);
   EXPECT_EQ(defaults.energy_options.collision_contact, 0.0);
+  EXPECT_EQ(defaults.energy_options.collision_thumb_contact_scale, 1.0);
+  EXPECT_THROW(TrackerConfigFromMap({{"collision_thumb_contact_scale", "0"}}),
+               std::invalid_argument);
   EXPECT_THROW(TrackerConfigFromMap({{"collision_sigma_scale", "0"}}), std::invalid_argument);
   EXPECT_THROW(TrackerConfigFromMap({{"exclusivity_sharpness", "0"}}), std::invalid_argument);
 }
