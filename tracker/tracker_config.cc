@@ -141,7 +141,7 @@ const std::vector<Key>& Keys() {
     k.push_back(Integer("fit_pose_iterations", 0, 100, "pose iterations per fit candidate",
                         [](C& c) { return &c.hand_fit.pose_iterations; }));
     k.push_back(Boolean("fit_retrack",
-                        "re-track the fit's frames with the model found and search around it",
+                        "re-initialize the fit's last frame with the model found, search around it",
                         [](C& c) { return &c.hand_fit.retrack; }));
     k.push_back(
         Integer("threads", 1, 64, "threads for the particles", [](C& c) { return &c.threads; }));
