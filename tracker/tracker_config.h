@@ -52,7 +52,9 @@ struct HandFitConfig {
   double min_scale = 0.8;
   double max_scale = 1.2;
   int steps = 9;
-  int rounds = 2;            // passes over the three scales
+  // Passes over the three scales on the full grid (the pass around the re-initialized
+  // pose follows; a second full pass changed nothing measurable and cost a third).
+  int rounds = 1;
   int pose_iterations = 15;  // optimizer iterations per frame and candidate
   // Then re-initialize the last frame with the model found, from its blob, and search
   // once more around it from that pose (tracker/hand_fitting.h).
