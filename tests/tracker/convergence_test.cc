@@ -98,7 +98,10 @@ TEST(ConvergenceTest, AnatomicalEnergyReachesElevenPosesIncludingPinchFromAnOffs
   EXPECT_EQ(ConvergedPoses(poses, AnatomicalEnergy()), poses);
 }
 
-// Not yet with the anatomical energy for the fist: 9.9 mm (count_1, 5.1 mm, passes here).
+// Not yet with the anatomical energy for the fist: 11.2 mm from this start (count_1, 5.6
+// mm, passes here); 8 of 24 seeded starts converge (convergence_sweep_test.cc). At the
+// truth the single-DOF scans show flat MCP valleys (ring and pinky open 30 degrees for
+// 0.002 of energy), so from 10-20 degrees off they stay open (tracker/README.md).
 TEST(ConvergenceTest, DISABLED_AnatomicalEnergyReachesTheFistFromAnOffsetStart) {
   const std::vector<std::string> poses = {"fist", "count_1"};
   EXPECT_EQ(ConvergedPoses(poses, AnatomicalEnergy()), poses);
