@@ -18,7 +18,7 @@
 namespace handloop::tracker {
 
 // One frame the fit scores: its Gaussians, the pose tracked on it and its hand blob
-// (for re-tracking; without it the frames are not re-tracked).
+// (only the last frame's is used, to re-initialize on; without it no re-initialization).
 struct HandFitFrame {
   std::vector<ImageGaussian> image;
   Pose pose = Pose::Zero();
@@ -64,14 +64,14 @@ HandFitScore ScoreHandScales(const HandModel& base, const HandScales& scales,
 // Greedy coordinate search: config.rounds passes over (length, width, sigma); each
 // scale in turn tries config.steps values evenly spaced in [min_scale, max_scale]
 // with the other two fixed, and keeps the best (the current value on ties). With
-// config.retrack and a blob on the first frame, the frames are then tracked again
-// with the model found (the first initialized from its blob as on a first frame, each
-// next one from the previous pose), since the poses tracked with the default model
-// bend the fingers to make it fit a hand of another size (measured: distal joints
-// curled 80 degrees on a 160 mm hand), and one more pass searches each scale on a
-// grid of the same number of values within two spacings of the value found. The
-// score is ScoreHandScales. Deterministic. Throws std::invalid_argument for no frames
-// or a config out of range.
+// config.retrack and a blob on the last frame, that frame is then initialized afresh
+// from its blob with the model found (InitializeFromBlob, as on a first frame), every
+// frame starts from that pose, and one more pass tries config.steps values within two
+// grid spacings of each scale. The poses tracked with the default model bend the
+// fingers to make it fit a hand of another size (measured: distal joints curled 80-95
+// degrees on a 160 mm hand), and following the frames one by one with the new model
+// drifts into the same bend. The score is ScoreHandScales. Deterministic. Throws
+// std::invalid_argument for no frames or a config out of range.
 HandFitResult FitHandScales(const HandModel& base, const CameraIntrinsics& intrinsics,
                             const std::vector<HandFitFrame>& frames, const HandFitConfig& config,
                             const EnergySettings& settings, double exponent_cutoff,
