@@ -158,6 +158,11 @@ std::string FramesJsonl(const ScenarioResult& result) {
       line["status"] = output.status;
       line["has_pose"] = output.has_pose;
       line["estimate_mm"] = output.has_pose ? Keypoints(output.keypoints) : json(nullptr);
+      if (output.has_pose && !output.pose.empty()) {
+        json pose = json::object();
+        for (const auto& [name, value] : output.pose) pose[name] = value;
+        line["pose"] = pose;
+      }
       line["scored"] = score.scored;
       line["tip_error_mm"] = score.scored ? json(score.tip_error_mm) : json(nullptr);
       line["keypoint_error_mm"] = score.scored ? json(score.keypoint_error_mm) : json(nullptr);

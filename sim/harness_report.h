@@ -48,7 +48,8 @@ std::string ReportJson(const std::vector<ScenarioResult>& results, const ReportC
 
 // frames.jsonl's text for one scenario: per frame `scenario`, `frame`, `time`,
 // `timestamp`, `delivered`, `tracked`, `dropped_busy`, `truth_mm` (21 x 3), and when
-// tracked: `status`, `has_pose`, `estimate_mm` (21 x 3, null without a pose),
+// tracked: `status`, `has_pose`, `estimate_mm` (21 x 3, null without a pose), `pose`
+// (the tracker's named pose parameters, if it gives them),
 // `scored`, `tip_error_mm`, `keypoint_error_mm` (null unless scored), `tracker_ms`,
 // `stage_ms`, `counters`, `latency_ms`.
 std::string FramesJsonl(const ScenarioResult& result);

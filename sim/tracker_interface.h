@@ -36,6 +36,10 @@ struct TrackerOutput {
   std::array<Eigen::Vector3d, kNumKeypoints> keypoints;
   std::string status = kStatusLost;  // kStatusTracking, kStatusLost or kStatusReinitialized
   bool has_pose = false;             // false until the tracker has produced any pose
+  // Optional: the tracker's own pose parameters by name (the real tracker: its 26 DOFs,
+  // mm and radians, named as DESIGN.md's), written to frames.jsonl with a pose. Not
+  // scored (the keypoints are) and not hashed (the keypoints follow from it).
+  std::vector<std::pair<std::string, double>> pose;
   // Wall-clock milliseconds: not deterministic, never hashed, never gating by default.
   double total_ms = 0.0;
   std::map<std::string, double> stage_ms;  // keys: StageNames()

@@ -83,6 +83,11 @@ sim::TrackerOutput TrackerAdapter::Track(const cv::Mat& depth, double timestamp_
   for (int k = 0; k < sim::kNumKeypoints; ++k) output.keypoints[k] = result.keypoints[k];
   output.status = std::string(tracker::TrackingStatusName(result.status));
   output.has_pose = result.has_pose;
+  if (result.has_pose) {
+    for (int dof = 0; dof < tracker::kNumDofs; ++dof) {
+      output.pose.emplace_back(std::string(tracker::GetDofInfo(dof).name), result.pose[dof]);
+    }
+  }
   output.total_ms = result.timings.total_ms;
   output.stage_ms = {{"preprocess", result.timings.preprocess_ms},
                      {"initialization", result.timings.initialization_ms},

@@ -88,6 +88,9 @@ TEST_F(TrackCommandTest, ARenderedScenarioTrackedFromDiskEqualsTheClosedLoop) {
   const std::vector<json> frames = Lines(tracked / "frames.jsonl");
   ASSERT_EQ(frames.size(), 15u);
   EXPECT_EQ(frames[3]["estimate_mm"], Lines(closed / "frames.jsonl")[3]["estimate_mm"]);
+  // The tracker's pose too: its 26 DOFs by name.
+  EXPECT_EQ(frames[3]["pose"].size(), 26u);
+  EXPECT_TRUE(frames[3]["pose"]["index_mcp_flex"].is_number());
   EXPECT_THAT(ReadText(tracked / "index.html"), HasSubstr("data:image/png;base64,"));
   EXPECT_EQ(json::parse(ReadText(tracked / "report.json"))["command"], "track");
 
