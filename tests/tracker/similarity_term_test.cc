@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <random>
 #include <utility>
 #include <vector>
@@ -137,6 +139,59 @@ class LabelFactor : public SimilarityFactor {
   bool linear_form_;
 };
 
+// The model's spheres at pose rendered as depth (front-most surface per pixel) and cut
+// by the quadtree: image Gaussians on pixel lattices, one level per quad size, as the
+// tracker's frames give.
+std::vector<ImageGaussian> QuadtreeImage(const HandModel& model, const Pose& pose,
+                                         const CameraIntrinsics& intrinsics) {
+  const std::vector<PosedGaussian> gaussians =
+      PoseGaussians(model, ForwardKinematics(model.skeleton, pose));
+  cv::Mat depth(intrinsics.height, intrinsics.width, CV_16UC1, cv::Scalar(0));
+  const double focal = std::sqrt(intrinsics.fx * intrinsics.fy);
+  for (const PosedGaussian& g : gaussians) {
+    const double z = g.center.z();
+    const double u = intrinsics.fx * g.center.x() / z + intrinsics.cx;
+    const double v = intrinsics.fy * g.center.y() / z + intrinsics.cy;
+    const double radius = g.sigma * focal / z;
+    for (int y = std::max(0, static_cast<int>(v - radius));
+         y <= std::min(intrinsics.height - 1, static_cast<int>(v + radius)); ++y) {
+      for (int x = std::max(0, static_cast<int>(u - radius));
+           x <= std::min(intrinsics.width - 1, static_cast<int>(u + radius)); ++x) {
+        const double r2 = ((x - u) * (x - u) + (y - v) * (y - v)) / (radius * radius);
+        if (r2 >= 1.0) continue;
+        const auto surface =
+            static_cast<std::uint16_t>(std::lround(z - g.sigma * std::sqrt(1.0 - r2)));
+        std::uint16_t& pixel = depth.at<std::uint16_t>(y, x);
+        if (pixel == 0 || surface < pixel) pixel = surface;
+      }
+    }
+  }
+  return ComputeDepthGaussians(depth, DepthGaussiansConfig()).gaussians;
+}
+
+// A quadtree image's normalization against a direct sum over every ordered pair under
+// the same cutoff.
+TEST(SimilarityTermTest, QuadtreeImageNormalizationMatchesADirectSum) {
+  const CameraIntrinsics intrinsics;
+  const HandModel model = DefaultHandModel();
+  const std::vector<ImageGaussian> image = QuadtreeImage(model, BasePose(), intrinsics);
+  std::vector<int> sizes;
+  for (const ImageGaussian& g : image) sizes.push_back(g.size);
+  std::sort(sizes.begin(), sizes.end());
+  ASSERT_GE(std::unique(sizes.begin(), sizes.end()) - sizes.begin(), 4);
+  SimilarityTerm term(intrinsics, std::make_shared<DepthSimilarityFactor>());
+  term.SetImage(image);
+  double direct = 0.0;
+  for (const ImageGaussian& a : image) {
+    for (const ImageGaussian& b : image) {
+      const double sa = a.sigma * a.sigma, sb = b.sigma * b.sigma;
+      const double d2 = (a.center - b.center).squaredNorm();
+      if (0.5 * d2 / (sa + sb) <= 12.0) direct += Overlap2d(sa, sb, d2);
+    }
+  }
+  EXPECT_NEAR(term.normalization(), direct, 1e-12 * direct);
+}
+
 struct Evaluation {
   double value = 0.0;
   PoseGradient gradient = PoseGradient::Zero();
@@ -157,8 +212,12 @@ Evaluation EvaluateWithCounters(const SimilarityTerm& term, const HandModel& mod
 TEST(SimilarityTermTest, LinearDepthFormMatchesPerPairFactorCalls) {
   const CameraIntrinsics intrinsics;
   const HandModel model = DefaultHandModel();
-  std::vector<ImageGaussian> image = ProjectedModel(model, BasePose(), intrinsics);
-  for (size_t i = 0; i < image.size(); ++i) image[i].label = model.gaussians[i].label;
+  // The model's projection (a sigma per Gaussian), and a quadtree's quads (one sigma per
+  // level: the loops' uniform path) labelled by position.
+  std::vector<ImageGaussian> projected = ProjectedModel(model, BasePose(), intrinsics);
+  for (size_t i = 0; i < projected.size(); ++i) projected[i].label = model.gaussians[i].label;
+  std::vector<ImageGaussian> quads = QuadtreeImage(model, BasePose(), intrinsics);
+  for (ImageGaussian& q : quads) q.label = static_cast<int>(q.center.x() + q.center.y()) % 3;
   const std::vector<
       std::pair<std::shared_ptr<const SimilarityFactor>, std::shared_ptr<const SimilarityFactor>>>
       factors = {
@@ -166,21 +225,23 @@ TEST(SimilarityTermTest, LinearDepthFormMatchesPerPairFactorCalls) {
           {std::make_shared<LabelFactor>(true), std::make_shared<LabelFactor>(false)}};
   ExclusivityConfig exclusive;
   exclusive.cap_scale = 0.5;
-  for (const auto& [linear, generic] : factors) {
-    for (const ExclusivityConfig& exclusivity : {ExclusivityConfig(), exclusive}) {
-      SimilarityTerm fast(intrinsics, linear, 12.0, exclusivity, 0.9);
-      SimilarityTerm slow(intrinsics, generic, 12.0, exclusivity, 0.9);
-      fast.SetImage(image);
-      slow.SetImage(image);
-      std::mt19937_64 random(19);
-      for (int i = 0; i < 20; ++i) {
-        const Pose pose = testing::RandomPose(random);
-        const Evaluation a = EvaluateWithCounters(fast, model, pose);
-        const Evaluation b = EvaluateWithCounters(slow, model, pose);
-        EXPECT_EQ(a.pairs, b.pairs) << i;
-        EXPECT_NEAR(a.value, b.value, 1e-12 * std::abs(b.value)) << i;
-        const double scale = b.gradient.cwiseAbs().maxCoeff();
-        EXPECT_LE((a.gradient - b.gradient).cwiseAbs().maxCoeff(), 1e-10 * scale) << i;
+  for (const std::vector<ImageGaussian>& image : {projected, quads}) {
+    for (const auto& [linear, generic] : factors) {
+      for (const ExclusivityConfig& exclusivity : {ExclusivityConfig(), exclusive}) {
+        SimilarityTerm fast(intrinsics, linear, 12.0, exclusivity, 0.9);
+        SimilarityTerm slow(intrinsics, generic, 12.0, exclusivity, 0.9);
+        fast.SetImage(image);
+        slow.SetImage(image);
+        std::mt19937_64 random(19);
+        for (int i = 0; i < 20; ++i) {
+          const Pose pose = testing::RandomPose(random);
+          const Evaluation a = EvaluateWithCounters(fast, model, pose);
+          const Evaluation b = EvaluateWithCounters(slow, model, pose);
+          EXPECT_EQ(a.pairs, b.pairs) << i;
+          EXPECT_NEAR(a.value, b.value, 1e-12 * std::abs(b.value)) << i;
+          const double scale = b.gradient.cwiseAbs().maxCoeff();
+          EXPECT_LE((a.gradient - b.gradient).cwiseAbs().maxCoeff(), 1e-10 * scale) << i;
+        }
       }
     }
   }

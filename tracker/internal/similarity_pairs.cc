@@ -1,0 +1,447 @@
+#include "tracker/internal/similarity_pairs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "tracker/gaussian_overlap.h"
+#include "tracker/internal/vec2.h"
+
+namespace handloop::tracker::internal {
+namespace {
+
+// Exponents are clamped here before exp: beyond it a pair adds < 1e-304 of a full
+// overlap (only reached with an infinite cutoff), and no lane overflows.
+constexpr double kMaxExponent = 700.0;
+
+// Slack on the reach so rounding never culls a pair the exponent test keeps.
+constexpr double kReachSlack = 1.0 + 1e-9;
+
+// Spans of a level at most this many items apart are merged: the items between cost
+// less as masked lanes than another short loop per pass (whose exit mispredicts).
+constexpr int kMergeGap = -1;
+
+inline void Store(double* p, Vec2 v) { std::memcpy(p, &v, sizeof(v)); }
+
+// Stores span number *count, growing the buffer on the rare call that needs it.
+inline void AddSpan(Workspace* w, size_t* count, const Span& span) {
+  if (*count == w->spans.size()) w->spans.resize(2 * *count + 64);
+  w->spans[(*count)++] = span;
+}
+
+// One model Gaussian's constants for the vectorized loops.
+struct LinearModel {
+  Vec2 u, v, sp, model_depth, two_pi_sp, support, inv_support, model_label, cutoff;
+  Mask2 any_label;
+};
+
+LinearModel MakeLinearModel(double cutoff, const Projected& p,
+                            const SimilarityFactor::LinearDepthForm& form, double label) {
+  LinearModel m;
+  m.u = Broadcast(p.u);
+  m.v = Broadcast(p.v);
+  m.sp = Broadcast(p.sp);
+  m.model_depth = Broadcast(p.model_depth);
+  m.two_pi_sp = Broadcast(2.0 * M_PI * p.sp);
+  m.support = Broadcast(form.support);
+  m.inv_support = Broadcast(1.0 / form.support);
+  m.model_label = Broadcast(label);
+  m.cutoff = Broadcast(cutoff);
+  m.any_label = form.match_labels ? Mask2{0, 0} : Mask2{-1, -1};
+  return m;
+}
+
+// 1 / s and the overlap's scale 2 pi s_p^2 s_q^2 / s of two lanes: per level when every
+// image sigma of the level is the same (kUniform), else per lane.
+template <bool kUniform>
+void InverseAndScale(const LinearModel& m, const double* sqs, int i, Vec2 level_inv,
+                     Vec2 level_scale, Vec2* inv, Vec2* scale) {
+  if constexpr (kUniform) {
+    *inv = level_inv;
+    *scale = level_scale;
+  } else {
+    const Vec2 sq = Load(sqs + i);
+    *inv = 1.0 / (m.sp + sq);
+    *scale = m.two_pi_sp * sq * *inv;
+  }
+}
+
+// Minus the (clamped) exponent of every lane of a span, into exps.
+template <bool kUniform>
+double* SpanExponents(const GaussianGrid& grid, const Span& span, const LinearModel& m,
+                      Vec2 level_inv, double* exps) {
+  for (int i = span.begin; i < span.end; i += 2, exps += 2) {
+    Vec2 inv, scale;
+    InverseAndScale<kUniform>(m, grid.sigma_squared(), i, level_inv, Vec2{}, &inv, &scale);
+    const Vec2 du = m.u - Load(grid.x() + i), dv = m.v - Load(grid.y() + i);
+    const Vec2 exponent = 0.5 * (du * du + dv * dv) * inv;
+    Store(exps, -Min(exponent, Broadcast(kMaxExponent)));
+  }
+  return exps;
+}
+
+// Running sums of the vectorized loops (PairSums per lane).
+struct LinearSums {
+  Vec2 value{}, du{}, dv{}, inv{}, exponent_inv{}, depth{};
+  Mask2 pairs{};
+};
+
+// Items i and i + 1 of a span, branch-free: lanes outside the depth support, the
+// cutoff or the label are masked to zero, and so is the second lane when kLast (a span
+// of odd length; the mask is a constant, as SSE2 has no 64-bit integer compare).
+template <bool kGradient, bool kUniform, Exclusive kMode, bool kLast>
+inline void PairStep(const GaussianGrid& grid, int i, const LinearModel& m, Vec2 level_inv,
+                     Vec2 level_scale, const double* exps, LinearSums* s, double* explained,
+                     const double* slope) {
+  Vec2 inv, scale;
+  InverseAndScale<kUniform>(m, grid.sigma_squared(), i, level_inv, level_scale, &inv, &scale);
+  const Vec2 du = m.u - Load(grid.x() + i), dv = m.v - Load(grid.y() + i);
+  const Vec2 exponent = 0.5 * (du * du + dv * dv) * inv;
+  const Vec2 difference = m.model_depth - Load(grid.depth() + i);
+  const Vec2 distance = Abs(difference);
+  const Mask2 label_ok = (Load(grid.label() + i) == m.model_label) | m.any_label;
+  // Counted as the per-pair path counts: within the depth support and the cutoff,
+  // whatever the labels.
+  Mask2 counted_pair = (distance < m.support) & (exponent <= m.cutoff);
+  if constexpr (kLast) counted_pair &= Mask2{-1, 0};
+  const Mask2 ok = counted_pair & label_ok;
+  Vec2 overlap = scale * Load(exps);
+  if constexpr (kMode == Exclusive::kWeighted) overlap *= Load(slope + i);
+  const Vec2 weighted = Select(ok, (1.0 - distance * m.inv_support) * overlap);
+  if constexpr (kMode == Exclusive::kScatter) Store(explained + i, Load(explained + i) + weighted);
+  s->value += weighted;
+  s->pairs += counted_pair;
+  if constexpr (kGradient) {
+    const Vec2 weighted_inv = weighted * inv;
+    s->du += weighted_inv * du;
+    s->dv += weighted_inv * dv;
+    s->inv += weighted_inv;
+    s->exponent_inv += weighted_inv * Min(exponent, Broadcast(kMaxExponent));
+    const Vec2 counted = Select(ok, overlap);
+    s->depth += Select(difference < 0.0, counted) - Select(difference > 0.0, counted);
+  }
+}
+
+// The pairs of a span, two per step; exps as SpanExponents stored them.
+template <bool kGradient, bool kUniform, Exclusive kMode>
+const double* SpanPairs(const GaussianGrid& grid, const Span& span, const LinearModel& m,
+                        Vec2 level_inv, Vec2 level_scale, const double* exps, LinearSums* sums,
+                        double* explained, const double* slope) {
+  LinearSums s = *sums;  // in locals: through the pointer they would alias the arrays
+  int i = span.begin;
+  for (; i + 1 < span.end; i += 2, exps += 2) {
+    PairStep<kGradient, kUniform, kMode, false>(grid, i, m, level_inv, level_scale, exps, &s,
+                                                explained, slope);
+  }
+  if (i < span.end) {
+    PairStep<kGradient, kUniform, kMode, true>(grid, i, m, level_inv, level_scale, exps, &s,
+                                               explained, slope);
+    exps += 2;
+  }
+  *sums = s;
+  return exps;
+}
+
+// The options of the loop over a uniform level's pairs.
+struct UniformLoop {
+  static constexpr int kGradient = 1, kLabels = 2, kClamp = 4;  // bits of a template mask
+};
+
+// A uniform level's sums before its constants 1 / s and scale: with x the pair's
+// f exp(-e) (times the slope when weighted), value = sum x, du = sum x du, dv likewise,
+// exponent = sum x e and depth = sum over counted pairs of -sign(d_p - d_q) exp(-e).
+// Its pairs then need neither constant.
+struct UniformSums {
+  Vec2 value{}, du{}, dv{}, exponent{}, depth{};
+  Mask2 pairs{};
+};
+
+// Items i and i + 1 of a span of a uniform level, as PairStep; the options are
+// UniformLoop bits: the gradient sums, the label test, the exponent's clamp (needed
+// only when the cutoff is above it).
+template <int kOptions, Exclusive kMode, bool kLast>
+inline void UniformPairStep(const GaussianGrid& grid, int i, const LinearModel& m, Vec2 half_inv,
+                            Vec2 scale, const double* exps, UniformSums* s, double* explained,
+                            const double* slope) {
+  const Vec2 du = m.u - Load(grid.x() + i), dv = m.v - Load(grid.y() + i);
+  // 0.5 (du^2 + dv^2) / s as the other loops round it: halving is exact.
+  const Vec2 exponent = (du * du + dv * dv) * half_inv;
+  const Vec2 difference = m.model_depth - Load(grid.depth() + i);
+  const Vec2 distance = Abs(difference);
+  Mask2 counted_pair = (distance < m.support) & (exponent <= m.cutoff);
+  if constexpr (kLast) counted_pair &= Mask2{-1, 0};
+  Mask2 ok = counted_pair;
+  if constexpr ((kOptions & UniformLoop::kLabels) != 0) {
+    ok &= Load(grid.label() + i) == m.model_label;
+  }
+  Vec2 overlap = Load(exps);
+  if constexpr (kMode == Exclusive::kWeighted) overlap *= Load(slope + i);
+  const Vec2 weighted = Select(ok, (1.0 - distance * m.inv_support) * overlap);
+  if constexpr (kMode == Exclusive::kScatter) {
+    Store(explained + i, Load(explained + i) + scale * weighted);
+  }
+  s->value += weighted;
+  s->pairs += counted_pair;
+  if constexpr ((kOptions & UniformLoop::kGradient) != 0) {
+    s->du += weighted * du;
+    s->dv += weighted * dv;
+    if constexpr ((kOptions & UniformLoop::kClamp) != 0) {
+      s->exponent += weighted * Min(exponent, Broadcast(kMaxExponent));
+    } else {
+      s->exponent += weighted * exponent;
+    }
+    const Vec2 counted = Select(ok, overlap);
+    s->depth += Select(difference < 0.0, counted) - Select(difference > 0.0, counted);
+  }
+}
+
+template <int kOptions, Exclusive kMode>
+const double* UniformSpanPairs(const GaussianGrid& grid, const Span& span, const LinearModel& m,
+                               Vec2 half_inv, Vec2 scale, const double* exps, UniformSums* sums,
+                               double* explained, const double* slope) {
+  UniformSums s = *sums;
+  int i = span.begin;
+  for (; i + 1 < span.end; i += 2, exps += 2) {
+    UniformPairStep<kOptions, kMode, false>(grid, i, m, half_inv, scale, exps, &s, explained,
+                                            slope);
+  }
+  if (i < span.end) {
+    UniformPairStep<kOptions, kMode, true>(grid, i, m, half_inv, scale, exps, &s, explained, slope);
+    exps += 2;
+  }
+  *sums = s;
+  return exps;
+}
+
+// Adds a uniform level's sums, times its constants, to the running sums.
+void FoldUniform(const UniformSums& level, const LevelQuery& q, LinearSums* sums) {
+  const Vec2 scale = Broadcast(q.scale), scale_inv = Broadcast(q.scale * q.inv);
+  sums->value += scale * level.value;
+  sums->pairs += level.pairs;
+  sums->du += scale_inv * level.du;
+  sums->dv += scale_inv * level.dv;
+  sums->inv += scale_inv * level.value;
+  sums->exponent_inv += scale_inv * level.exponent;
+  sums->depth += scale * level.depth;
+}
+
+template <int kOptions, Exclusive kMode>
+PairSums SumLinearT(const GaussianGrid& grid, const LinearModel& m, double support,
+                    const Workspace& w, const Prepared& at, double* explained,
+                    const double* slope) {
+  constexpr bool kGradient = (kOptions & UniformLoop::kGradient) != 0;
+  const std::vector<GaussianGrid::Level>& levels = grid.levels();
+  LinearSums sums;
+  UniformSums uniform;
+  const LevelQuery* uniform_level = nullptr;  // whose pairs `uniform` holds
+  const double* next = w.exps.data() + at.exp_begin;
+  for (size_t k = at.span_begin; k < at.span_end; ++k) {
+    const Span& span = w.spans[k];
+    const LevelQuery& q = w.levels[at.level_begin + span.level];
+    if (levels[span.level].uniform) {
+      if (&q != uniform_level) {
+        if (uniform_level) FoldUniform(uniform, *uniform_level, &sums);
+        uniform = UniformSums();
+        uniform_level = &q;
+      }
+      next =
+          UniformSpanPairs<kOptions, kMode>(grid, span, m, Broadcast(0.5 * q.inv),
+                                            Broadcast(q.scale), next, &uniform, explained, slope);
+    } else {
+      next = SpanPairs<kGradient, false, kMode>(grid, span, m, Broadcast(q.inv), Broadcast(q.scale),
+                                                next, &sums, explained, slope);
+    }
+  }
+  if (uniform_level) FoldUniform(uniform, *uniform_level, &sums);
+  PairSums result;
+  result.value = Sum(sums.value);
+  result.pairs = CountSet(sums.pairs);
+  if constexpr (kGradient) {
+    result.du = Sum(sums.du);
+    result.dv = Sum(sums.dv);
+    result.inv = Sum(sums.inv);
+    result.exponent_inv = Sum(sums.exponent_inv);
+    result.depth = Sum(sums.depth) / support;
+  }
+  return result;
+}
+
+template <int kOptions>
+PairSums SumLinearMode(Exclusive mode, const GaussianGrid& grid, const LinearModel& m,
+                       double support, const Workspace& w, const Prepared& at, double* explained,
+                       const double* slope) {
+  switch (mode) {
+    case Exclusive::kScatter:
+      return SumLinearT<kOptions, Exclusive::kScatter>(grid, m, support, w, at, explained, slope);
+    case Exclusive::kWeighted:
+      return SumLinearT<kOptions, Exclusive::kWeighted>(grid, m, support, w, at, explained, slope);
+    case Exclusive::kOff:
+      break;
+  }
+  return SumLinearT<kOptions, Exclusive::kOff>(grid, m, support, w, at, explained, slope);
+}
+
+// The loop's options as template bits, from the runtime ones.
+template <int kOptions = 0, int kBit = 1>
+PairSums SumLinearOptions(int options, Exclusive mode, const GaussianGrid& grid,
+                          const LinearModel& m, double support, const Workspace& w,
+                          const Prepared& at, double* explained, const double* slope) {
+  if constexpr (kBit > UniformLoop::kClamp) {
+    return SumLinearMode<kOptions>(mode, grid, m, support, w, at, explained, slope);
+  } else {
+    return (options & kBit) != 0 ? SumLinearOptions<kOptions | kBit, 2 * kBit>(
+                                       options, mode, grid, m, support, w, at, explained, slope)
+                                 : SumLinearOptions<kOptions, 2 * kBit>(
+                                       options, mode, grid, m, support, w, at, explained, slope);
+  }
+}
+
+}  // namespace
+
+Workspace& ThreadWorkspace() {
+  thread_local Workspace workspace;
+  return workspace;
+}
+
+void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, Workspace* w,
+                   Prepared* at, size_t level_end, int first_item) {
+  const std::vector<GaussianGrid::Level>& levels = grid.levels();
+  size_t spans = at->span_begin;
+  if (w->levels.size() < at->level_begin + levels.size()) {
+    w->levels.resize(at->level_begin + levels.size());
+  }
+  LevelQuery* const queries = w->levels.data() + at->level_begin;
+  size_t lanes = 0;
+  level_end = std::min(level_end, levels.size());
+  for (size_t l = 0; l < level_end; ++l) {
+    const GaussianGrid::Level& level = levels[l];
+    LevelQuery& q = queries[l];
+    const double sq = level.max_sigma_squared;
+    q.inv = 1.0 / (p.sp + sq);
+    q.scale = 2.0 * M_PI * p.sp * sq * q.inv;
+    const double reach = std::sqrt(2.0 * (p.sp + sq) * cutoff) * kReachSlack;
+    const size_t first_span = spans;
+    grid.ForEachSpan(level, p.u, p.v, reach, [&](int begin, int end) {
+      if (l + 1 == level_end) begin = std::max(begin, first_item);
+      if (begin >= end) return;
+      // A few items between two spans cost less as masked lanes than a second loop.
+      if (spans > first_span && begin - w->spans[spans - 1].end <= kMergeGap) {
+        w->spans[spans - 1].end = end;
+      } else {
+        AddSpan(w, &spans, {begin, end, static_cast<int>(l)});
+      }
+    });
+    for (size_t k = first_span; k < spans; ++k) {
+      lanes += static_cast<size_t>(w->spans[k].end - w->spans[k].begin + 1) & ~size_t{1};
+    }
+  }
+  at->span_end = spans;
+  at->exp_end = at->exp_begin + lanes;
+  if (w->exps.size() < at->exp_end) w->exps.resize(at->exp_end);
+
+  LinearModel m;  // only the centre and sigma^2 are used
+  m.u = Broadcast(p.u);
+  m.v = Broadcast(p.v);
+  m.sp = Broadcast(p.sp);
+  double* exps = w->exps.data() + at->exp_begin;
+  for (size_t k = at->span_begin; k < at->span_end; ++k) {
+    const Span& span = w->spans[k];
+    const Vec2 inv = Broadcast(queries[span.level].inv);
+    exps = levels[span.level].uniform ? SpanExponents<true>(grid, span, m, inv, exps)
+                                      : SpanExponents<false>(grid, span, m, inv, exps);
+  }
+  for (size_t k = at->exp_begin; k < at->exp_end; k += 2) {
+    Store(w->exps.data() + k, ExpNonPositive(Load(w->exps.data() + k)));
+  }
+}
+
+PairSums SumLinear(const GaussianGrid& grid, double cutoff, const Projected& p,
+                   const SimilarityFactor::LinearDepthForm& form, double label, bool gradient,
+                   Exclusive mode, const Workspace& w, const Prepared& at, double* explained,
+                   const double* slope) {
+  const LinearModel m = MakeLinearModel(cutoff, p, form, label);
+  const int options = (gradient ? UniformLoop::kGradient : 0) |
+                      (form.match_labels ? UniformLoop::kLabels : 0) |
+                      (cutoff > kMaxExponent ? UniformLoop::kClamp : 0);
+  return SumLinearOptions(options, mode, grid, m, form.support, w, at, explained, slope);
+}
+
+PairSums GenericFactorPairs(const GaussianGrid& grid, double cutoff, const Projected& p,
+                            const SimilarityFactor& factor, const PosedGaussian& model,
+                            const std::vector<ImageGaussian>& image, bool gradient,
+                            double* explained, const double* slope) {
+  const double depth_support = factor.DepthSupport(model);
+  PairSums sums;
+  const auto span = [&](int begin, int end) {
+    for (int i = begin; i < end; ++i) {
+      if (std::abs(p.model_depth - grid.depth()[i]) >= depth_support) continue;
+      const double sq = grid.sigma_squared()[i];
+      const double du = p.u - grid.x()[i], dv = p.v - grid.y()[i];
+      const double inv = 1.0 / (p.sp + sq);
+      const double exponent = 0.5 * (du * du + dv * dv) * inv;
+      if (!(exponent <= cutoff)) continue;
+      ++sums.pairs;
+      double d_factor_d_depth = 0.0;
+      const double f =
+          factor.Factor(model, p.model_depth, image[grid.source(i)], &d_factor_d_depth);
+      if (f == 0.0 && d_factor_d_depth == 0.0) continue;
+      const double overlap =
+          (slope ? slope[i] : 1.0) * 2.0 * M_PI * p.sp * sq * inv * std::exp(-exponent);
+      const double weighted = f * overlap;
+      if (explained) explained[i] += weighted;
+      sums.value += weighted;
+      if (!gradient) continue;
+      sums.du += weighted * inv * du;
+      sums.dv += weighted * inv * dv;
+      sums.inv += weighted * inv;
+      sums.exponent_inv += weighted * inv * exponent;
+      sums.depth += d_factor_d_depth * overlap;
+    }
+  };
+  for (const GaussianGrid::Level& level : grid.levels()) {
+    const double reach = std::sqrt(2.0 * (p.sp + level.max_sigma_squared) * cutoff) * kReachSlack;
+    grid.ForEachSpan(level, p.u, p.v, reach, span);
+  }
+  return sums;
+}
+
+double ImageSelfOverlap(const GaussianGrid& grid, double cutoff, int a, double* r) {
+  const double sa = grid.sigma_squared()[a];
+  const Projected p{grid.x()[a], grid.y()[a], sa, 0.0};
+  LinearModel m;  // only the centre and sigma^2 are used
+  m.u = Broadcast(p.u);
+  m.v = Broadcast(p.v);
+  m.sp = Broadcast(sa);
+  m.two_pi_sp = Broadcast(2.0 * M_PI * sa);
+  Workspace& w = ThreadWorkspace();
+  const std::vector<GaussianGrid::Level>& levels = grid.levels();
+  Prepared at;
+  PrepareLinear(grid, cutoff, p, &w, &at, grid.level_of(a) + 1, a + 1);
+  Vec2 sum{};
+  const double* next = w.exps.data();
+  for (size_t k = at.span_begin; k < at.span_end; ++k) {
+    const Span& span = w.spans[k];
+    const LevelQuery& q = w.levels[span.level];
+    const bool uniform = levels[span.level].uniform;
+    const Vec2 level_inv = Broadcast(q.inv), level_scale = Broadcast(q.scale);
+    for (int i = span.begin; i < span.end; i += 2, next += 2) {
+      const Mask2 in_span = i + 1 < span.end ? Mask2{-1, -1} : Mask2{-1, 0};
+      Vec2 inv, scale;
+      if (uniform) {
+        InverseAndScale<true>(m, grid.sigma_squared(), i, level_inv, level_scale, &inv, &scale);
+      } else {
+        InverseAndScale<false>(m, grid.sigma_squared(), i, level_inv, level_scale, &inv, &scale);
+      }
+      const Vec2 du = m.u - Load(grid.x() + i), dv = m.v - Load(grid.y() + i);
+      const Vec2 exponent = 0.5 * (du * du + dv * dv) * inv;
+      const Mask2 ok = in_span & (exponent <= cutoff);
+      const Vec2 overlap = Select(ok, scale * Load(next));
+      sum += overlap;
+      if (r) Store(r + i, Load(r + i) + overlap);
+    }
+  }
+  if (r) r[a] += Overlap2d(sa, sa, 0.0) + Sum(sum);
+  return Overlap2d(sa, sa, 0.0) + 2.0 * Sum(sum);
+}
+
+}  // namespace handloop::tracker::internal
