@@ -99,10 +99,10 @@ inline void PairStep(const GaussianGrid& grid, int i, const LinearModel& m, Vec2
   const Vec2 exponent = 0.5 * (du * du + dv * dv) * inv;
   const Vec2 difference = m.model_depth - Load(grid.depth() + i);
   const Vec2 distance = Abs(difference);
-  const Mask2 label_ok = (Load(grid.label() + i) == m.model_label) | m.any_label;
+  const Mask2 label_ok = Equal(Load(grid.label() + i), m.model_label) | m.any_label;
   // Counted as the per-pair path counts: within the depth support and the cutoff,
   // whatever the labels.
-  Mask2 counted_pair = (distance < m.support) & (exponent <= m.cutoff);
+  Mask2 counted_pair = Less(distance, m.support) & LessEqual(exponent, m.cutoff);
   if constexpr (kLast) counted_pair &= Mask2{-1, 0};
   const Mask2 ok = counted_pair & label_ok;
   Vec2 overlap = scale * Load(exps);
@@ -118,7 +118,8 @@ inline void PairStep(const GaussianGrid& grid, int i, const LinearModel& m, Vec2
     s->inv += weighted_inv;
     s->exponent_inv += weighted_inv * Min(exponent, Broadcast(kMaxExponent));
     const Vec2 counted = Select(ok, overlap);
-    s->depth += Select(difference < 0.0, counted) - Select(difference > 0.0, counted);
+    s->depth +=
+        Select(Less(difference, Vec2{}), counted) - Select(Less(Vec2{}, difference), counted);
   }
 }
 
@@ -168,11 +169,11 @@ inline void UniformPairStep(const GaussianGrid& grid, int i, const LinearModel& 
   const Vec2 exponent = (du * du + dv * dv) * half_inv;
   const Vec2 difference = m.model_depth - Load(grid.depth() + i);
   const Vec2 distance = Abs(difference);
-  Mask2 counted_pair = (distance < m.support) & (exponent <= m.cutoff);
+  Mask2 counted_pair = Less(distance, m.support) & LessEqual(exponent, m.cutoff);
   if constexpr (kLast) counted_pair &= Mask2{-1, 0};
   Mask2 ok = counted_pair;
   if constexpr ((kOptions & UniformLoop::kLabels) != 0) {
-    ok &= Load(grid.label() + i) == m.model_label;
+    ok &= Equal(Load(grid.label() + i), m.model_label);
   }
   Vec2 overlap = Load(exps);
   if constexpr (kMode == Exclusive::kWeighted) overlap *= Load(slope + i);
@@ -191,7 +192,8 @@ inline void UniformPairStep(const GaussianGrid& grid, int i, const LinearModel& 
       s->exponent += weighted * exponent;
     }
     const Vec2 counted = Select(ok, overlap);
-    s->depth += Select(difference < 0.0, counted) - Select(difference > 0.0, counted);
+    s->depth +=
+        Select(Less(difference, Vec2{}), counted) - Select(Less(Vec2{}, difference), counted);
   }
 }
 
@@ -434,7 +436,7 @@ double ImageSelfOverlap(const GaussianGrid& grid, double cutoff, int a, double* 
       }
       const Vec2 du = m.u - Load(grid.x() + i), dv = m.v - Load(grid.y() + i);
       const Vec2 exponent = 0.5 * (du * du + dv * dv) * inv;
-      const Mask2 ok = in_span & (exponent <= cutoff);
+      const Mask2 ok = in_span & LessEqual(exponent, Broadcast(cutoff));
       const Vec2 overlap = Select(ok, scale * Load(next));
       sum += overlap;
       if (r) Store(r + i, Load(r + i) + overlap);

@@ -23,6 +23,21 @@ inline Vec2 Load(const double* p) {
   return v;
 }
 
+// Comparisons as lane masks, through an empty asm that hides that each lane is 0 or
+// -1: GCC 12 otherwise turns & of such masks, and Select, into scalar code (a cmov
+// and a move per lane).
+inline Mask2 Opaque(Mask2 mask) {
+#if defined(__x86_64__) || defined(__i386__)
+  asm("" : "+x"(mask));
+#elif defined(__aarch64__)
+  asm("" : "+w"(mask));
+#endif
+  return mask;
+}
+inline Mask2 Less(Vec2 a, Vec2 b) { return Opaque(a < b); }
+inline Mask2 LessEqual(Vec2 a, Vec2 b) { return Opaque(a <= b); }
+inline Mask2 Equal(Vec2 a, Vec2 b) { return Opaque(a == b); }
+
 inline Vec2 Select(Mask2 mask, Vec2 value) { return Vec2(mask & Mask2(value)); }
 inline Vec2 Abs(Vec2 v) { return Vec2(Mask2(v) & Mask2{INT64_MAX, INT64_MAX}); }
 inline Vec2 Min(Vec2 a, Vec2 b) { return a < b ? a : b; }
@@ -113,7 +128,10 @@ inline Vec2 ExpNonPositive(Vec2 x) {
   // k = 64 m + j sits in the low mantissa bits of `shifted`.
   const Mask2 bits = Mask2(shifted);
   const Vec2 table{kExp2Table[bits[0] & 63], kExp2Table[bits[1] & 63]};
-  const Mask2 two_to_m = ((bits >> 6) << 52) + Mask2(Broadcast(1.0));
+  // A logical shift (SSE2 has no 64-bit arithmetic one); the bits it differs in are
+  // shifted out.
+  using Unsigned2 = std::uint64_t __attribute__((vector_size(16)));
+  const Mask2 two_to_m = Mask2((Unsigned2(bits) >> 6) << 52) + Mask2(Broadcast(1.0));
   const Vec2 r2 = r * r;
   const Vec2 low = 1.0 + r;
   const Vec2 high = 0.5 + r * (1.0 / 6.0) + r2 * ((1.0 / 24.0) + r * (1.0 / 120.0));
