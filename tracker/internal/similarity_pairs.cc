@@ -17,10 +17,6 @@ constexpr double kMaxExponent = 700.0;
 // Slack on the reach so rounding never culls a pair the exponent test keeps.
 constexpr double kReachSlack = 1.0 + 1e-9;
 
-// Spans of a level at most this many items apart are merged: the items between cost
-// less as masked lanes than another short loop per pass (whose exit mispredicts).
-constexpr int kMergeGap = -1;
-
 inline void Store(double* p, Vec2 v) { std::memcpy(p, &v, sizeof(v)); }
 
 // Stores span number *count, growing the buffer on the rare call that needs it.
@@ -66,16 +62,23 @@ void InverseAndScale(const LinearModel& m, const double* sqs, int i, Vec2 level_
   }
 }
 
-// Minus the (clamped) exponent of every lane of a span, into exps.
+// Minus the (clamped) exponent of every lane of a span, into exps. level_inv is 1 / s
+// for a uniform level.
 template <bool kUniform>
 double* SpanExponents(const GaussianGrid& grid, const Span& span, const LinearModel& m,
                       Vec2 level_inv, double* exps) {
+  // -0.5 (du^2 + dv^2) / s rounds as its negation: halving and negation are exact.
+  const Vec2 minus_half_inv = -0.5 * level_inv;
   for (int i = span.begin; i < span.end; i += 2, exps += 2) {
-    Vec2 inv, scale;
-    InverseAndScale<kUniform>(m, grid.sigma_squared(), i, level_inv, Vec2{}, &inv, &scale);
     const Vec2 du = m.u - Load(grid.x() + i), dv = m.v - Load(grid.y() + i);
-    const Vec2 exponent = 0.5 * (du * du + dv * dv) * inv;
-    Store(exps, -Min(exponent, Broadcast(kMaxExponent)));
+    Vec2 minus_exponent;
+    if constexpr (kUniform) {
+      minus_exponent = (du * du + dv * dv) * minus_half_inv;
+    } else {
+      const Vec2 inv = 1.0 / (m.sp + Load(grid.sigma_squared() + i));
+      minus_exponent = -(0.5 * (du * du + dv * dv) * inv);
+    }
+    Store(exps, Max(minus_exponent, Broadcast(-kMaxExponent)));
   }
   return exps;
 }
@@ -313,6 +316,10 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
     w->levels.resize(at->level_begin + levels.size());
   }
   LevelQuery* const queries = w->levels.data() + at->level_begin;
+  LinearModel m;  // only the centre and sigma^2 are used
+  m.u = Broadcast(p.u);
+  m.v = Broadcast(p.v);
+  m.sp = Broadcast(p.sp);
   size_t lanes = 0;
   level_end = std::min(level_end, levels.size());
   for (size_t l = 0; l < level_end; ++l) {
@@ -322,36 +329,27 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
     q.inv = 1.0 / (p.sp + sq);
     q.scale = 2.0 * M_PI * p.sp * sq * q.inv;
     const double reach = std::sqrt(2.0 * (p.sp + sq) * cutoff) * kReachSlack;
-    const size_t first_span = spans;
+    const Vec2 inv = Broadcast(q.inv);
     grid.ForEachSpan(level, p.u, p.v, reach, [&](int begin, int end) {
       if (l + 1 == level_end) begin = std::max(begin, first_item);
       if (begin >= end) return;
-      // A few items between two spans cost less as masked lanes than a second loop.
-      if (spans > first_span && begin - w->spans[spans - 1].end <= kMergeGap) {
-        w->spans[spans - 1].end = end;
+      const Span span{begin, end, static_cast<int>(l)};
+      AddSpan(w, &spans, span);
+      // The exponents at once, while the span is at hand.
+      const size_t span_lanes = static_cast<size_t>(end - begin + 1) & ~size_t{1};
+      const size_t needed = at->exp_begin + lanes + span_lanes;
+      if (w->exps.size() < needed) w->exps.resize(2 * needed + 64);
+      double* const exps = w->exps.data() + at->exp_begin + lanes;
+      if (level.uniform) {
+        SpanExponents<true>(grid, span, m, inv, exps);
       } else {
-        AddSpan(w, &spans, {begin, end, static_cast<int>(l)});
+        SpanExponents<false>(grid, span, m, inv, exps);
       }
+      lanes += span_lanes;
     });
-    for (size_t k = first_span; k < spans; ++k) {
-      lanes += static_cast<size_t>(w->spans[k].end - w->spans[k].begin + 1) & ~size_t{1};
-    }
   }
   at->span_end = spans;
   at->exp_end = at->exp_begin + lanes;
-  if (w->exps.size() < at->exp_end) w->exps.resize(at->exp_end);
-
-  LinearModel m;  // only the centre and sigma^2 are used
-  m.u = Broadcast(p.u);
-  m.v = Broadcast(p.v);
-  m.sp = Broadcast(p.sp);
-  double* exps = w->exps.data() + at->exp_begin;
-  for (size_t k = at->span_begin; k < at->span_end; ++k) {
-    const Span& span = w->spans[k];
-    const Vec2 inv = Broadcast(queries[span.level].inv);
-    exps = levels[span.level].uniform ? SpanExponents<true>(grid, span, m, inv, exps)
-                                      : SpanExponents<false>(grid, span, m, inv, exps);
-  }
   for (size_t k = at->exp_begin; k < at->exp_end; k += 2) {
     Store(w->exps.data() + k, ExpNonPositive(Load(w->exps.data() + k)));
   }

@@ -41,6 +41,7 @@ inline Mask2 Equal(Vec2 a, Vec2 b) { return Opaque(a == b); }
 inline Vec2 Select(Mask2 mask, Vec2 value) { return Vec2(mask & Mask2(value)); }
 inline Vec2 Abs(Vec2 v) { return Vec2(Mask2(v) & Mask2{INT64_MAX, INT64_MAX}); }
 inline Vec2 Min(Vec2 a, Vec2 b) { return a < b ? a : b; }
+inline Vec2 Max(Vec2 a, Vec2 b) { return a < b ? b : a; }
 
 // Lanes summed in a fixed order.
 inline double Sum(Vec2 v) { return v[0] + v[1]; }
