@@ -56,10 +56,8 @@ SimilarityTerm::SimilarityTerm(const CameraIntrinsics& intrinsics,
 
 void SimilarityTerm::SetImage(std::vector<ImageGaussian> image) {
   image_ = std::move(image);
-  // Stable, so equal x keep the quadtree's order: the sums are deterministic.
-  std::stable_sort(
-      image_.begin(), image_.end(),
-      [](const ImageGaussian& a, const ImageGaussian& b) { return a.center.x() < b.center.x(); });
+  // The grid orders the items by level and cell, stable in the input order (no sort
+  // here: it cost more than the rest of the grid), so the sums are deterministic.
   auto grid = std::make_shared<const GaussianGrid>(image_, exponent_cutoff_);
   // E(C_I, C_I): every ordered pair, each Gaussian with itself included; with the
   // exclusivity also each item's R_q, kept as 1 / T_q.
@@ -129,7 +127,7 @@ double SimilarityTerm::Evaluate(const EnergyState& state, PoseGradient* gradient
                                           gradient && !exclusive, explained, nullptr);
     } else {
       Prepared at = exclusive && gradient ? next : Prepared();
-      internal::PrepareLinear(grid, exponent_cutoff_, p, &w, &at);
+      internal::PrepareLinear(grid, exponent_cutoff_, p, true, &w, &at);
       const Exclusive mode = exclusive ? Exclusive::kScatter : Exclusive::kOff;
       sums = internal::SumLinear(grid, exponent_cutoff_, p, form, g.label, gradient && !exclusive,
                                  mode, w, at, explained, nullptr);
@@ -137,6 +135,7 @@ double SimilarityTerm::Evaluate(const EnergyState& state, PoseGradient* gradient
         w.prepared[h] = at;
         next.span_begin = at.span_end;
         next.exp_begin = at.exp_end;
+        next.table_begin = at.table_end;
         next.level_begin = at.level_begin + grid.levels().size();
       }
     }

@@ -105,7 +105,7 @@ class SimilarityTerm : public EnergyTerm {
   double exponent_cutoff_;
   ExclusivityConfig exclusivity_;
   double surface_depth_scale_;
-  std::vector<ImageGaussian> image_;  // sorted by centre x (stable)
+  std::vector<ImageGaussian> image_;  // as given
   // The index the pair loops query (tracker/internal/gaussian_grid.h); immutable and
   // shared by copies of the term, replaced by SetImage.
   std::shared_ptr<const internal::GaussianGrid> grid_;

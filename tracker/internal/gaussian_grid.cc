@@ -1,6 +1,7 @@
 #include "tracker/internal/gaussian_grid.h"
 
 #include <climits>
+#include <cstdint>
 
 namespace handloop::tracker::internal {
 namespace {
@@ -9,6 +10,8 @@ namespace {
 // 17-60 px for the default model at 400 mm.
 constexpr double kMinCell = 8.0;
 constexpr int kMaxCellsPerSide = 256;
+// Lattices wider than this get no tables (and their indices stay small).
+constexpr double kMaxLatticeExtent = 1 << 20;
 
 // floor(log4 sigma^2): one level per factor 2 in sigma.
 int LevelKey(double sigma_squared) {
@@ -28,9 +31,12 @@ GaussianGrid::GaussianGrid(const std::vector<ImageGaussian>& gaussians, double e
   const int n = static_cast<int>(gaussians.size());
   std::vector<int> keys(n);
   for (int i = 0; i < n; ++i) keys[i] = LevelKey(gaussians[i].sigma * gaussians[i].sigma);
-  std::vector<int> distinct = keys;
-  std::sort(distinct.begin(), distinct.end());
-  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  // The distinct keys, sorted: few (one per quad size), so by insertion.
+  std::vector<int> distinct;
+  for (const int key : keys) {
+    const auto at = std::lower_bound(distinct.begin(), distinct.end(), key);
+    if (at == distinct.end() || *at != key) distinct.insert(at, key);
+  }
   levels_.resize(distinct.size());
   std::vector<int> level_of_input(n);
   std::vector<double> x_max(distinct.size(), -HUGE_VAL), y_max(distinct.size(), -HUGE_VAL);
@@ -107,6 +113,45 @@ GaussianGrid::GaussianGrid(const std::vector<ImageGaussian>& gaussians, double e
     source_[item] = i;
     level_of_[item] = level_of_input[i];
   }
+  column_.assign(n + kPadding, 0);
+  row_.assign(n + kPadding, 0);
+  for (Level& level : levels_) FindLattice(&level);
+}
+
+void GaussianGrid::FindLattice(Level* level) {
+  level->lattice = false;
+  if (!level->uniform || level->begin == level->end) return;
+  // The step: the largest power of two dividing every integer offset from the corner.
+  std::int64_t bits = 0;
+  for (int i = level->begin; i < level->end; ++i) {
+    const double dx = x_[i] - level->x0, dy = y_[i] - level->y0;
+    if (!(dx <= kMaxLatticeExtent && dy <= kMaxLatticeExtent) || dx != std::floor(dx) ||
+        dy != std::floor(dy)) {
+      return;
+    }
+    bits |= static_cast<std::int64_t>(dx) | static_cast<std::int64_t>(dy);
+  }
+  const std::int64_t step = bits == 0 ? 1 : (bits & -bits);
+  int columns = 0, rows = 0;
+  for (int i = level->begin; i < level->end; ++i) {
+    const auto column = static_cast<int>(static_cast<std::int64_t>(x_[i] - level->x0) / step);
+    const auto row = static_cast<int>(static_cast<std::int64_t>(y_[i] - level->y0) / step);
+    // The loops take x0 + step column for the centre: it must be the same double.
+    if (level->x0 + static_cast<double>(step) * column != x_[i] ||
+        level->y0 + static_cast<double>(step) * row != y_[i]) {
+      std::fill(column_.begin() + level->begin, column_.begin() + level->end, 0);
+      std::fill(row_.begin() + level->begin, row_.begin() + level->end, 0);
+      return;
+    }
+    column_[i] = column;
+    row_[i] = row;
+    columns = std::max(columns, column + 1);
+    rows = std::max(rows, row + 1);
+  }
+  level->lattice = true;
+  level->step = static_cast<double>(step);
+  level->lattice_columns = columns;
+  level->lattice_rows = rows;
 }
 
 }  // namespace handloop::tracker::internal

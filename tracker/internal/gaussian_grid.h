@@ -5,6 +5,9 @@
 // level by a uniform grid of cells stored row by row. The cells of one row within an x
 // range are then one contiguous span of items, so a query for the items near a point
 // is a few contiguous loops (ForEachSpan) instead of a scan of a strip of the image.
+// A uniform level whose centres lie on a square lattice (a quadtree's quads of one
+// size) is marked as such, with each item's lattice column and row: for one query
+// point the level's overlap exps then factor into one per lattice column and row.
 #ifndef HANDLOOP_TRACKER_INTERNAL_GAUSSIAN_GRID_H_
 #define HANDLOOP_TRACKER_INTERNAL_GAUSSIAN_GRID_H_
 
@@ -33,6 +36,11 @@ class GaussianGrid {
     // First item of each cell, row-major, then `end`: cell c holds
     // [cell_start[c], cell_start[c + 1]).
     std::vector<int> cell_start;
+    // Lattice: uniform, and every item's centre is exactly (x0 + step column(i),
+    // y0 + step row(i)), integers in [0, lattice_columns) x [0, lattice_rows).
+    bool lattice = false;
+    double step = 1.0;
+    int lattice_columns = 0, lattice_rows = 0;
   };
 
   // Items are ordered by level (smallest sigma first), cell, then input order.
@@ -48,6 +56,9 @@ class GaussianGrid {
   const double* sigma_squared() const { return sigma_squared_.data(); }
   const double* depth() const { return depth_.data(); }
   const double* label() const { return label_.data(); }
+  // Lattice position of each item on a lattice level (0 elsewhere and in the padding).
+  const int* column() const { return column_.data(); }
+  const int* row() const { return row_.data(); }
   // Index of an item in the vector the grid was built from.
   int source(int item) const { return source_[item]; }
 
@@ -85,9 +96,13 @@ class GaussianGrid {
   }
 
  private:
+  // Sets level->lattice and the rest, and the items' columns and rows.
+  void FindLattice(Level* level);
+
   std::vector<Level> levels_;
   std::vector<int> level_of_;
   std::vector<double> x_, y_, sigma_squared_, depth_, label_;
+  std::vector<int> column_, row_;
   std::vector<int> source_;
 };
 

@@ -17,12 +17,71 @@ constexpr double kMaxExponent = 700.0;
 // Slack on the reach so rounding never culls a pair the exponent test keeps.
 constexpr double kReachSlack = 1.0 + 1e-9;
 
+// FillGaussianRow's recurrence runs only while every entry's exponent stays below
+// this, so that no entry or ratio of entries leaves the normal range.
+constexpr double kMaxRowExponent = 600.0;
+// Entries per run of the recurrence, each run started by four exps: its rounding
+// grows by a few ulp per step (at most about 1e-13 relative).
+constexpr int kRun = 32;
+// Rows this short take an exp per entry.
+constexpr int kShortRow = 8;
+// A lattice level takes tables when their entries are at most this many per
+// candidate pair (an entry costs about a fifth of a candidate's exp).
+constexpr double kTableEntriesPerCandidate = 2.0;
+
 inline void Store(double* p, Vec2 v) { std::memcpy(p, &v, sizeof(v)); }
 
 // Stores span number *count, growing the buffer on the rare call that needs it.
 inline void AddSpan(Workspace* w, size_t* count, const Span& span) {
   if (*count == w->spans.size()) w->spans.resize(2 * *count + 64);
   w->spans[(*count)++] = span;
+}
+
+// row[k] = exp(-a d_k^2), d_k = centre - (origin + step (first + k)), for k in [0, n)
+// with |d_k| <= reach (and an entry more either side), 0 elsewhere: entries beyond
+// the reach only meet pairs beyond the cutoff, which the loops mask. Entries two
+// apart have ratios r_k = g_{k+2} / g_k with r_{k+2} = r_k exp(-8 a step^2), so a run
+// takes exps for its first four entries and two multiplies per pair of entries
+// after. Writes up to kRun entries past n.
+void FillGaussianRow(double centre, double origin, double step, int first, int n, double a,
+                     double reach, double* row) {
+  const double lo = std::floor((centre - reach - origin) / step) - 1.0 - first;
+  const double hi = std::ceil((centre + reach - origin) / step) + 1.0 - first;
+  const int begin = lo > 0.0 ? static_cast<int>(std::min(lo, static_cast<double>(n))) : 0;
+  const int end = hi < n - 1.0 ? (hi >= 0.0 ? static_cast<int>(hi) + 1 : 0) : n;
+  std::fill(row, row + begin, 0.0);
+  if (begin < end) {
+    const auto distance = [&](Vec2 k) { return centre - (origin + step * (first + k)); };
+    const Vec2 ends = distance(Vec2{static_cast<double>(begin), end - 1.0});
+    const Vec2 end_exponents = a * ends * ends;
+    const double ratio_exponent = 8.0 * a * step * step;
+    const Vec2 max_exponent = Broadcast(kMaxExponent);
+    if (end - begin <= kShortRow ||
+        std::max({end_exponents[0], end_exponents[1], ratio_exponent}) > kMaxRowExponent) {
+      for (int k = begin; k < end; k += 2) {
+        const Vec2 d = distance(Vec2{static_cast<double>(k), k + 1.0});
+        Store(row + k, ExpNonPositive(-Min(a * d * d, max_exponent)));
+      }
+    } else {
+      const Vec2 ratio_step = ExpNonPositive(Broadcast(-ratio_exponent));
+      for (int k = begin; k < end; k += kRun) {
+        const Vec2 pair{static_cast<double>(k), k + 1.0};
+        const Vec2 d0 = distance(pair), d2 = distance(pair + 2.0);
+        Vec2 g = ExpNonPositive(-Min(a * d0 * d0, max_exponent));
+        const Vec2 g2 = ExpNonPositive(-Min(a * d2 * d2, max_exponent));
+        Vec2 ratio = g2 / g;
+        Store(row + k, g);
+        Store(row + k + 2, g2);
+        g = g2;
+        for (int j = 4; j < kRun; j += 2) {
+          ratio *= ratio_step;
+          g *= ratio;
+          Store(row + k + j, g);
+        }
+      }
+    }
+  }
+  std::fill(row + std::max(begin, end), row + n, 0.0);
 }
 
 // One model Gaussian's constants for the vectorized loops.
@@ -163,10 +222,18 @@ struct UniformSums {
 // Items i and i + 1 of a span of a uniform level, as PairStep; the options are
 // UniformLoop bits: the gradient sums, the label test, the exponent's clamp (needed
 // only when the cutoff is above it).
-template <int kOptions, Exclusive kMode, bool kLast>
+// A lattice level's tables, for the pair loops.
+struct LatticeTables {
+  const double* columns;
+  const double* rows;
+  int first_column, first_row;
+};
+
+// kTables: the exps from the lattice tables t, else from exps.
+template <int kOptions, Exclusive kMode, bool kTables, bool kLast>
 inline void UniformPairStep(const GaussianGrid& grid, int i, const LinearModel& m, Vec2 half_inv,
-                            Vec2 scale, const double* exps, UniformSums* s, double* explained,
-                            const double* slope) {
+                            Vec2 scale, const double* exps, const LatticeTables& t, UniformSums* s,
+                            double* explained, const double* slope) {
   const Vec2 du = m.u - Load(grid.x() + i), dv = m.v - Load(grid.y() + i);
   // 0.5 (du^2 + dv^2) / s as the other loops round it: halving is exact.
   const Vec2 exponent = (du * du + dv * dv) * half_inv;
@@ -178,7 +245,17 @@ inline void UniformPairStep(const GaussianGrid& grid, int i, const LinearModel& 
   if constexpr ((kOptions & UniformLoop::kLabels) != 0) {
     ok &= Equal(Load(grid.label() + i), m.model_label);
   }
-  Vec2 overlap = Load(exps);
+  Vec2 overlap;
+  if constexpr (kTables) {
+    const int j = kLast ? i : i + 1;  // a lane past the span reads item i again
+    const int* column = grid.column();
+    const int* row = grid.row();
+    const Vec2 ex{t.columns[column[i] - t.first_column], t.columns[column[j] - t.first_column]};
+    const Vec2 ey{t.rows[row[i] - t.first_row], t.rows[row[j] - t.first_row]};
+    overlap = ex * ey;
+  } else {
+    overlap = Load(exps);
+  }
   if constexpr (kMode == Exclusive::kWeighted) overlap *= Load(slope + i);
   const Vec2 weighted = Select(ok, (1.0 - distance * m.inv_support) * overlap);
   if constexpr (kMode == Exclusive::kScatter) {
@@ -200,18 +277,20 @@ inline void UniformPairStep(const GaussianGrid& grid, int i, const LinearModel& 
   }
 }
 
-template <int kOptions, Exclusive kMode>
+template <int kOptions, Exclusive kMode, bool kTables>
 const double* UniformSpanPairs(const GaussianGrid& grid, const Span& span, const LinearModel& m,
-                               Vec2 half_inv, Vec2 scale, const double* exps, UniformSums* sums,
-                               double* explained, const double* slope) {
+                               Vec2 half_inv, Vec2 scale, const double* exps,
+                               const LatticeTables& t, UniformSums* sums, double* explained,
+                               const double* slope) {
   UniformSums s = *sums;
   int i = span.begin;
   for (; i + 1 < span.end; i += 2, exps += 2) {
-    UniformPairStep<kOptions, kMode, false>(grid, i, m, half_inv, scale, exps, &s, explained,
-                                            slope);
+    UniformPairStep<kOptions, kMode, kTables, false>(grid, i, m, half_inv, scale, exps, t, &s,
+                                                     explained, slope);
   }
   if (i < span.end) {
-    UniformPairStep<kOptions, kMode, true>(grid, i, m, half_inv, scale, exps, &s, explained, slope);
+    UniformPairStep<kOptions, kMode, kTables, true>(grid, i, m, half_inv, scale, exps, t, &s,
+                                                    explained, slope);
     exps += 2;
   }
   *sums = s;
@@ -249,9 +328,16 @@ PairSums SumLinearT(const GaussianGrid& grid, const LinearModel& m, double suppo
         uniform = UniformSums();
         uniform_level = &q;
       }
-      next =
-          UniformSpanPairs<kOptions, kMode>(grid, span, m, Broadcast(0.5 * q.inv),
-                                            Broadcast(q.scale), next, &uniform, explained, slope);
+      const Vec2 half_inv = Broadcast(0.5 * q.inv), scale = Broadcast(q.scale);
+      if (q.tables) {
+        const LatticeTables t{w.tables.data() + q.columns, w.tables.data() + q.rows, q.first_column,
+                              q.first_row};
+        UniformSpanPairs<kOptions, kMode, true>(grid, span, m, half_inv, scale, nullptr, t,
+                                                &uniform, explained, slope);
+      } else {
+        next = UniformSpanPairs<kOptions, kMode, false>(grid, span, m, half_inv, scale, next, {},
+                                                        &uniform, explained, slope);
+      }
     } else {
       next = SpanPairs<kGradient, false, kMode>(grid, span, m, Broadcast(q.inv), Broadcast(q.scale),
                                                 next, &sums, explained, slope);
@@ -308,8 +394,8 @@ Workspace& ThreadWorkspace() {
   return workspace;
 }
 
-void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, Workspace* w,
-                   Prepared* at, size_t level_end, int first_item) {
+void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, bool tables,
+                   Workspace* w, Prepared* at, size_t level_end, int first_item) {
   const std::vector<GaussianGrid::Level>& levels = grid.levels();
   size_t spans = at->span_begin;
   if (w->levels.size() < at->level_begin + levels.size()) {
@@ -320,7 +406,7 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
   m.u = Broadcast(p.u);
   m.v = Broadcast(p.v);
   m.sp = Broadcast(p.sp);
-  size_t lanes = 0;
+  size_t lanes = 0, table = at->table_begin;
   level_end = std::min(level_end, levels.size());
   for (size_t l = 0; l < level_end; ++l) {
     const GaussianGrid::Level& level = levels[l];
@@ -330,13 +416,8 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
     q.scale = 2.0 * M_PI * p.sp * sq * q.inv;
     const double reach = std::sqrt(2.0 * (p.sp + sq) * cutoff) * kReachSlack;
     const Vec2 inv = Broadcast(q.inv);
-    grid.ForEachSpan(level, p.u, p.v, reach, [&](int begin, int end) {
-      if (l + 1 == level_end) begin = std::max(begin, first_item);
-      if (begin >= end) return;
-      const Span span{begin, end, static_cast<int>(l)};
-      AddSpan(w, &spans, span);
-      // The exponents at once, while the span is at hand.
-      const size_t span_lanes = static_cast<size_t>(end - begin + 1) & ~size_t{1};
+    const auto exponents = [&](const Span& span) {
+      const size_t span_lanes = static_cast<size_t>(span.end - span.begin + 1) & ~size_t{1};
       const size_t needed = at->exp_begin + lanes + span_lanes;
       if (w->exps.size() < needed) w->exps.resize(2 * needed + 64);
       double* const exps = w->exps.data() + at->exp_begin + lanes;
@@ -346,10 +427,58 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
         SpanExponents<false>(grid, span, m, inv, exps);
       }
       lanes += span_lanes;
+    };
+    const bool lattice = tables && level.lattice;
+    const size_t first_span = spans;
+    size_t candidates = 0;
+    grid.ForEachSpan(level, p.u, p.v, reach, [&](int begin, int end) {
+      if (l + 1 == level_end) begin = std::max(begin, first_item);
+      if (begin >= end) return;
+      const Span span{begin, end, static_cast<int>(l)};
+      AddSpan(w, &spans, span);
+      candidates += static_cast<size_t>(end - begin);
+      // The exponents at once, while the span is at hand.
+      if (!lattice) exponents(span);
     });
+    // Tables where their entries (about 2 reach / step per axis) cost less than the
+    // candidates' exps.
+    const double entries = 2.0 * (std::min(2.0 * reach / level.step, 1.0 * level.lattice_columns) +
+                                  std::min(2.0 * reach / level.step, 1.0 * level.lattice_rows)) +
+                           kRun;
+    q.tables = lattice && candidates > 0 && entries <= kTableEntriesPerCandidate * candidates;
+    if (!q.tables) {
+      if (lattice) {
+        for (size_t k = first_span; k < spans; ++k) exponents(w->spans[k]);
+      }
+      continue;
+    }
+    // The lattice columns and rows of every cell the spans cover: a cell reaches at
+    // most a cell past the disc (and a step more for rounding).
+    const double margin = reach + level.cell + level.step;
+    const auto first_index = [&](double centre, double origin, int count) {
+      const double index = std::floor((centre - margin - origin) / level.step);
+      return static_cast<int>(std::min(std::max(index, 0.0), count - 1.0));
+    };
+    const auto last_index = [&](double centre, double origin, int count) {
+      const double index = std::ceil((centre + margin - origin) / level.step);
+      return static_cast<int>(std::min(std::max(index, 0.0), count - 1.0));
+    };
+    q.first_column = first_index(p.u, level.x0, level.lattice_columns);
+    q.first_row = first_index(p.v, level.y0, level.lattice_rows);
+    const int columns = last_index(p.u, level.x0, level.lattice_columns) - q.first_column + 1;
+    const int rows = last_index(p.v, level.y0, level.lattice_rows) - q.first_row + 1;
+    q.columns = table;
+    q.rows = table + columns + kRun;
+    table = q.rows + rows + kRun;
+    if (w->tables.size() < table) w->tables.resize(2 * table + 256);
+    FillGaussianRow(p.u, level.x0, level.step, q.first_column, columns, 0.5 * q.inv, reach,
+                    w->tables.data() + q.columns);
+    FillGaussianRow(p.v, level.y0, level.step, q.first_row, rows, 0.5 * q.inv, reach,
+                    w->tables.data() + q.rows);
   }
   at->span_end = spans;
   at->exp_end = at->exp_begin + lanes;
+  at->table_end = table;
   for (size_t k = at->exp_begin; k < at->exp_end; k += 2) {
     Store(w->exps.data() + k, ExpNonPositive(Load(w->exps.data() + k)));
   }
@@ -416,7 +545,8 @@ double ImageSelfOverlap(const GaussianGrid& grid, double cutoff, int a, double* 
   Workspace& w = ThreadWorkspace();
   const std::vector<GaussianGrid::Level>& levels = grid.levels();
   Prepared at;
-  PrepareLinear(grid, cutoff, p, &w, &at, grid.level_of(a) + 1, a + 1);
+  // No tables: each item's pairs are too few to pay for them.
+  PrepareLinear(grid, cutoff, p, false, &w, &at, grid.level_of(a) + 1, a + 1);
   Vec2 sum{};
   const double* next = w.exps.data();
   for (size_t k = at.span_begin; k < at.span_end; ++k) {

@@ -5,7 +5,11 @@
 //
 // The vectorized loops run in passes: PrepareLinear stores the spans of the grid near
 // the Gaussian and one overlap exp per candidate, in a loop of its own (inside the
-// pair loop the exps would form a latency-bound chain); SumLinear sums the pairs.
+// pair loop the exps would form a latency-bound chain); SumLinear sums the pairs. On
+// a lattice level (GaussianGrid::Level::lattice, a quadtree's quads of one size)
+// exp(-(du^2 + dv^2) / (2 s)) = ex[column] ey[row] instead: PrepareLinear fills one
+// table entry per lattice column and row within reach (by a two-multiply recurrence
+// from an exp every few entries), and the pair loop multiplies two entries per pair.
 #ifndef HANDLOOP_TRACKER_INTERNAL_SIMILARITY_PAIRS_H_
 #define HANDLOOP_TRACKER_INTERNAL_SIMILARITY_PAIRS_H_
 
@@ -44,14 +48,21 @@ struct Span {
 };
 
 // One level's constants for one model Gaussian: 1 / s and the overlap's scale
-// 2 pi s_p^2 s_q^2 / s, for the level's largest sigma.
+// 2 pi s_p^2 s_q^2 / s, for the level's largest sigma; with tables, where its column
+// and row tables start in Workspace::tables and the lattice column and row of their
+// first entries.
 struct LevelQuery {
   double inv = 0.0, scale = 0.0;
+  bool tables = false;
+  std::size_t columns = 0, rows = 0;
+  int first_column = 0, first_row = 0;
 };
 
-// Where one model Gaussian's spans, exps and level constants lie in a Workspace.
+// Where one model Gaussian's spans, exps, tables and level constants lie in a
+// Workspace.
 struct Prepared {
   std::size_t span_begin = 0, span_end = 0, exp_begin = 0, exp_end = 0, level_begin = 0;
+  std::size_t table_begin = 0, table_end = 0;
 };
 
 // Per-thread buffers of the pair loops, reused across calls: no allocation per
@@ -60,6 +71,7 @@ struct Workspace {
   std::vector<Span> spans;
   std::vector<double> exps;  // per lane: minus the exponent, then its exp
   std::vector<LevelQuery> levels;
+  std::vector<double> tables;  // lattice levels' exps by column and by row
   // Exclusivity: A_q and then g'(A_q / T_q) per grid item (padded), and where each
   // model Gaussian's data start.
   std::vector<double> explained, slope;
@@ -68,11 +80,12 @@ struct Workspace {
 
 Workspace& ThreadWorkspace();
 
-// Spans, per-level constants and exps of Gaussian p, stored in w from the
-// offsets in *at (which gets their ends): only levels below level_end, and in the
-// last of them only items from first_item on.
-void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, Workspace* w,
-                   Prepared* at, std::size_t level_end = SIZE_MAX, int first_item = 0);
+// Spans, per-level constants, exps and (with `tables`, on lattice levels) tables of
+// Gaussian p, stored in w from the offsets in *at (which gets their ends): only levels
+// below level_end, and in the last of them only items from first_item on.
+void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, bool tables,
+                   Workspace* w, Prepared* at, std::size_t level_end = SIZE_MAX,
+                   int first_item = 0);
 
 // The sums over what PrepareLinear stored at `at`, for factor `form` and model label
 // `label`. explained and slope are per grid item (kScatter, kWeighted).
@@ -92,9 +105,8 @@ PairSums GenericFactorPairs(const GaussianGrid& grid, double cutoff, const Proje
 // E(C_I, C_I) of item `a` with itself and with every earlier item (times 2: both
 // orders): every item of the levels below its own (smaller sigmas) and the later items
 // of its own level. So each pair is summed once, by the item of the coarser level,
-// whose query of a finer level takes fewer, longer spans than the reverse. r, when not null, gets each
-// pair's D_ab added to r[a] and r[b] and D_aa to r[a]: over every a,
-// r[a] = R_a = sum_b D_ab.
+// whose query of a finer level takes fewer, longer spans than the reverse. r, when not null, gets
+// each pair's D_ab added to r[a] and r[b] and D_aa to r[a]: over every a, r[a] = R_a = sum_b D_ab.
 double ImageSelfOverlap(const GaussianGrid& grid, double cutoff, int a, double* r);
 
 }  // namespace handloop::tracker::internal
