@@ -15,6 +15,7 @@
 #include "tests/tracker/energy_test_scenes.h"
 #include "tracker/energy.h"
 #include "tracker/gaussian_overlap.h"
+#include "tracker/internal/gaussian_row.h"
 
 namespace handloop::tracker {
 namespace {
@@ -312,6 +313,29 @@ TEST(SimilarityTermTest, EvaluationIsBitwiseRepeatable) {
     EXPECT_EQ(a.value, b.value);
     EXPECT_EQ(a.pairs, b.pairs);
     for (int dof = 0; dof < kNumDofs; ++dof) EXPECT_EQ(a.gradient[dof], b.gradient[dof]);
+  }
+}
+
+// A lattice table row: exp within 1e-13 inside the reach (the recurrence's rounding),
+// zeros beyond it, whatever the start, step and width.
+TEST(GaussianRowTest, MatchesExpWithinTheReachAndIsZeroBeyond) {
+  std::vector<double> row(400 + internal::kGaussianRowPadding);
+  for (const double step : {1.0, 2.0, 16.0}) {
+    for (const double centre : {-30.3, 0.0, 17.25, 150.7}) {
+      for (const double a : {0.004, 0.04, 0.5}) {
+        const double reach = std::sqrt(12.0 / a);
+        const int first = 3, n = 200;
+        internal::FillGaussianRow(centre, -2.5, step, first, n, a, reach, row.data());
+        for (int k = 0; k < n; ++k) {
+          const double d = centre - (-2.5 + step * (first + k));
+          if (std::abs(d) <= reach) {
+            EXPECT_NEAR(row[k], std::exp(-a * d * d), 1e-13 * std::exp(-a * d * d)) << k;
+          } else if (std::abs(d) > reach + 2.0 * step) {
+            EXPECT_EQ(row[k], 0.0) << k;
+          }
+        }
+      }
+    }
   }
 }
 

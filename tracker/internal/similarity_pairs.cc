@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "tracker/gaussian_overlap.h"
+#include "tracker/internal/gaussian_row.h"
 #include "tracker/internal/vec2.h"
 
 namespace handloop::tracker::internal {
@@ -17,14 +18,6 @@ constexpr double kMaxExponent = 700.0;
 // Slack on the reach so rounding never culls a pair the exponent test keeps.
 constexpr double kReachSlack = 1.0 + 1e-9;
 
-// FillGaussianRow's recurrence runs only while every entry's exponent stays below
-// this, so that no entry or ratio of entries leaves the normal range.
-constexpr double kMaxRowExponent = 600.0;
-// Entries per run of the recurrence, each run started by four exps: its rounding
-// grows by a few ulp per step (at most about 1e-13 relative).
-constexpr int kRun = 32;
-// Rows this short take an exp per entry.
-constexpr int kShortRow = 8;
 // A lattice level takes tables when their entries are at most this many per
 // candidate pair (an entry costs about a fifth of a candidate's exp).
 constexpr double kTableEntriesPerCandidate = 2.0;
@@ -35,53 +28,6 @@ inline void Store(double* p, Vec2 v) { std::memcpy(p, &v, sizeof(v)); }
 inline void AddSpan(Workspace* w, size_t* count, const Span& span) {
   if (*count == w->spans.size()) w->spans.resize(2 * *count + 64);
   w->spans[(*count)++] = span;
-}
-
-// row[k] = exp(-a d_k^2), d_k = centre - (origin + step (first + k)), for k in [0, n)
-// with |d_k| <= reach (and an entry more either side), 0 elsewhere: entries beyond
-// the reach only meet pairs beyond the cutoff, which the loops mask. Entries two
-// apart have ratios r_k = g_{k+2} / g_k with r_{k+2} = r_k exp(-8 a step^2), so a run
-// takes exps for its first four entries and two multiplies per pair of entries
-// after. Writes up to kRun entries past n.
-void FillGaussianRow(double centre, double origin, double step, int first, int n, double a,
-                     double reach, double* row) {
-  const double lo = std::floor((centre - reach - origin) / step) - 1.0 - first;
-  const double hi = std::ceil((centre + reach - origin) / step) + 1.0 - first;
-  const int begin = lo > 0.0 ? static_cast<int>(std::min(lo, static_cast<double>(n))) : 0;
-  const int end = hi < n - 1.0 ? (hi >= 0.0 ? static_cast<int>(hi) + 1 : 0) : n;
-  std::fill(row, row + begin, 0.0);
-  if (begin < end) {
-    const auto distance = [&](Vec2 k) { return centre - (origin + step * (first + k)); };
-    const Vec2 ends = distance(Vec2{static_cast<double>(begin), end - 1.0});
-    const Vec2 end_exponents = a * ends * ends;
-    const double ratio_exponent = 8.0 * a * step * step;
-    const Vec2 max_exponent = Broadcast(kMaxExponent);
-    if (end - begin <= kShortRow ||
-        std::max({end_exponents[0], end_exponents[1], ratio_exponent}) > kMaxRowExponent) {
-      for (int k = begin; k < end; k += 2) {
-        const Vec2 d = distance(Vec2{static_cast<double>(k), k + 1.0});
-        Store(row + k, ExpNonPositive(-Min(a * d * d, max_exponent)));
-      }
-    } else {
-      const Vec2 ratio_step = ExpNonPositive(Broadcast(-ratio_exponent));
-      for (int k = begin; k < end; k += kRun) {
-        const Vec2 pair{static_cast<double>(k), k + 1.0};
-        const Vec2 d0 = distance(pair), d2 = distance(pair + 2.0);
-        Vec2 g = ExpNonPositive(-Min(a * d0 * d0, max_exponent));
-        const Vec2 g2 = ExpNonPositive(-Min(a * d2 * d2, max_exponent));
-        Vec2 ratio = g2 / g;
-        Store(row + k, g);
-        Store(row + k + 2, g2);
-        g = g2;
-        for (int j = 4; j < kRun; j += 2) {
-          ratio *= ratio_step;
-          g *= ratio;
-          Store(row + k + j, g);
-        }
-      }
-    }
-  }
-  std::fill(row + std::max(begin, end), row + n, 0.0);
 }
 
 // One model Gaussian's constants for the vectorized loops.
@@ -444,7 +390,7 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
     // candidates' exps.
     const double entries = 2.0 * (std::min(2.0 * reach / level.step, 1.0 * level.lattice_columns) +
                                   std::min(2.0 * reach / level.step, 1.0 * level.lattice_rows)) +
-                           kRun;
+                           kGaussianRowPadding;
     q.tables = lattice && candidates > 0 && entries <= kTableEntriesPerCandidate * candidates;
     if (!q.tables) {
       if (lattice) {
@@ -468,8 +414,8 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
     const int columns = last_index(p.u, level.x0, level.lattice_columns) - q.first_column + 1;
     const int rows = last_index(p.v, level.y0, level.lattice_rows) - q.first_row + 1;
     q.columns = table;
-    q.rows = table + columns + kRun;
-    table = q.rows + rows + kRun;
+    q.rows = table + columns + kGaussianRowPadding;
+    table = q.rows + rows + kGaussianRowPadding;
     if (w->tables.size() < table) w->tables.resize(2 * table + 256);
     FillGaussianRow(p.u, level.x0, level.step, q.first_column, columns, 0.5 * q.inv, reach,
                     w->tables.data() + q.columns);
@@ -493,45 +439,6 @@ PairSums SumLinear(const GaussianGrid& grid, double cutoff, const Projected& p,
                       (form.match_labels ? UniformLoop::kLabels : 0) |
                       (cutoff > kMaxExponent ? UniformLoop::kClamp : 0);
   return SumLinearOptions(options, mode, grid, m, form.support, w, at, explained, slope);
-}
-
-PairSums GenericFactorPairs(const GaussianGrid& grid, double cutoff, const Projected& p,
-                            const SimilarityFactor& factor, const PosedGaussian& model,
-                            const std::vector<ImageGaussian>& image, bool gradient,
-                            double* explained, const double* slope) {
-  const double depth_support = factor.DepthSupport(model);
-  PairSums sums;
-  const auto span = [&](int begin, int end) {
-    for (int i = begin; i < end; ++i) {
-      if (std::abs(p.model_depth - grid.depth()[i]) >= depth_support) continue;
-      const double sq = grid.sigma_squared()[i];
-      const double du = p.u - grid.x()[i], dv = p.v - grid.y()[i];
-      const double inv = 1.0 / (p.sp + sq);
-      const double exponent = 0.5 * (du * du + dv * dv) * inv;
-      if (!(exponent <= cutoff)) continue;
-      ++sums.pairs;
-      double d_factor_d_depth = 0.0;
-      const double f =
-          factor.Factor(model, p.model_depth, image[grid.source(i)], &d_factor_d_depth);
-      if (f == 0.0 && d_factor_d_depth == 0.0) continue;
-      const double overlap =
-          (slope ? slope[i] : 1.0) * 2.0 * M_PI * p.sp * sq * inv * std::exp(-exponent);
-      const double weighted = f * overlap;
-      if (explained) explained[i] += weighted;
-      sums.value += weighted;
-      if (!gradient) continue;
-      sums.du += weighted * inv * du;
-      sums.dv += weighted * inv * dv;
-      sums.inv += weighted * inv;
-      sums.exponent_inv += weighted * inv * exponent;
-      sums.depth += d_factor_d_depth * overlap;
-    }
-  };
-  for (const GaussianGrid::Level& level : grid.levels()) {
-    const double reach = std::sqrt(2.0 * (p.sp + level.max_sigma_squared) * cutoff) * kReachSlack;
-    grid.ForEachSpan(level, p.u, p.v, reach, span);
-  }
-  return sums;
 }
 
 double ImageSelfOverlap(const GaussianGrid& grid, double cutoff, int a, double* r) {

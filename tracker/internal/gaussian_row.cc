@@ -1,0 +1,71 @@
+#include "tracker/internal/gaussian_row.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "tracker/internal/vec2.h"
+
+namespace handloop::tracker::internal {
+namespace {
+
+// As in the pair loops: exps of exponents clamped here.
+constexpr double kMaxExponent = 700.0;
+// FillGaussianRow's recurrence runs only while every entry's exponent stays below
+// this, so that no entry or ratio of entries leaves the normal range.
+constexpr double kMaxRowExponent = 600.0;
+// Entries per run of the recurrence, each run started by four exps: its rounding
+// grows by a few ulp per step (at most about 1e-13 relative).
+constexpr int kRun = kGaussianRowPadding;
+// Rows this short take an exp per entry.
+constexpr int kShortRow = 8;
+
+inline void Store(double* p, Vec2 v) { std::memcpy(p, &v, sizeof(v)); }
+
+}  // namespace
+
+// Entries two apart have ratios r_k = g_{k+2} / g_k with r_{k+2} = r_k exp(-8 a step^2),
+// so a run takes exps for its first four entries and two multiplies per pair of
+// entries after.
+void FillGaussianRow(double centre, double origin, double step, int first, int n, double a,
+                     double reach, double* row) {
+  const double lo = std::floor((centre - reach - origin) / step) - 1.0 - first;
+  const double hi = std::ceil((centre + reach - origin) / step) + 1.0 - first;
+  const int begin = lo > 0.0 ? static_cast<int>(std::min(lo, static_cast<double>(n))) : 0;
+  const int end = hi < n - 1.0 ? (hi >= 0.0 ? static_cast<int>(hi) + 1 : 0) : n;
+  std::fill(row, row + begin, 0.0);
+  if (begin < end) {
+    const auto distance = [&](Vec2 k) { return centre - (origin + step * (first + k)); };
+    const Vec2 ends = distance(Vec2{static_cast<double>(begin), end - 1.0});
+    const Vec2 end_exponents = a * ends * ends;
+    const double ratio_exponent = 8.0 * a * step * step;
+    const Vec2 max_exponent = Broadcast(kMaxExponent);
+    if (end - begin <= kShortRow ||
+        std::max({end_exponents[0], end_exponents[1], ratio_exponent}) > kMaxRowExponent) {
+      for (int k = begin; k < end; k += 2) {
+        const Vec2 d = distance(Vec2{static_cast<double>(k), k + 1.0});
+        Store(row + k, ExpNonPositive(-Min(a * d * d, max_exponent)));
+      }
+    } else {
+      const Vec2 ratio_step = ExpNonPositive(Broadcast(-ratio_exponent));
+      for (int k = begin; k < end; k += kRun) {
+        const Vec2 pair{static_cast<double>(k), k + 1.0};
+        const Vec2 d0 = distance(pair), d2 = distance(pair + 2.0);
+        Vec2 g = ExpNonPositive(-Min(a * d0 * d0, max_exponent));
+        const Vec2 g2 = ExpNonPositive(-Min(a * d2 * d2, max_exponent));
+        Vec2 ratio = g2 / g;
+        Store(row + k, g);
+        Store(row + k + 2, g2);
+        g = g2;
+        for (int j = 4; j < kRun; j += 2) {
+          ratio *= ratio_step;
+          g *= ratio;
+          Store(row + k + j, g);
+        }
+      }
+    }
+  }
+  std::fill(row + std::max(begin, end), row + n, 0.0);
+}
+
+}  // namespace handloop::tracker::internal
