@@ -150,6 +150,7 @@ void GaussianGrid::FindLattice(Level* level) {
   }
   level->lattice = true;
   level->step = static_cast<double>(step);
+  level->inv_step = 1.0 / level->step;
   level->lattice_columns = columns;
   level->lattice_rows = rows;
 }

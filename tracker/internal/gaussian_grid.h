@@ -40,6 +40,7 @@ class GaussianGrid {
     // y0 + step row(i)), integers in [0, lattice_columns) x [0, lattice_rows).
     bool lattice = false;
     double step = 1.0;
+    double inv_step = 1.0;  // exact: steps are powers of two
     int lattice_columns = 0, lattice_rows = 0;
   };
 

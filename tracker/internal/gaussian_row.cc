@@ -29,8 +29,10 @@ inline void Store(double* p, Vec2 v) { std::memcpy(p, &v, sizeof(v)); }
 // entries after.
 void FillGaussianRow(double centre, double origin, double step, int first, int n, double a,
                      double reach, double* row) {
-  const double lo = std::floor((centre - reach - origin) / step) - 1.0 - first;
-  const double hi = std::ceil((centre + reach - origin) / step) + 1.0 - first;
+  // The entries' margin covers the rounding of a product by 1 / step.
+  const double inv_step = 1.0 / step;
+  const double lo = std::floor((centre - reach - origin) * inv_step) - 1.0 - first;
+  const double hi = std::ceil((centre + reach - origin) * inv_step) + 1.0 - first;
   const int begin = lo > 0.0 ? static_cast<int>(std::min(lo, static_cast<double>(n))) : 0;
   const int end = hi < n - 1.0 ? (hi >= 0.0 ? static_cast<int>(hi) + 1 : 0) : n;
   std::fill(row, row + begin, 0.0);

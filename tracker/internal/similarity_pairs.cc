@@ -388,9 +388,10 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
     });
     // Tables where their entries (about 2 reach / step per axis) cost less than the
     // candidates' exps.
-    const double entries = 2.0 * (std::min(2.0 * reach / level.step, 1.0 * level.lattice_columns) +
-                                  std::min(2.0 * reach / level.step, 1.0 * level.lattice_rows)) +
-                           kGaussianRowPadding;
+    const double entries =
+        2.0 * (std::min(2.0 * reach * level.inv_step, 1.0 * level.lattice_columns) +
+               std::min(2.0 * reach * level.inv_step, 1.0 * level.lattice_rows)) +
+        kGaussianRowPadding;
     q.tables = lattice && candidates > 0 && entries <= kTableEntriesPerCandidate * candidates;
     if (!q.tables) {
       if (lattice) {
@@ -402,11 +403,11 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
     // most a cell past the disc (and a step more for rounding).
     const double margin = reach + level.cell + level.step;
     const auto first_index = [&](double centre, double origin, int count) {
-      const double index = std::floor((centre - margin - origin) / level.step);
+      const double index = std::floor((centre - margin - origin) * level.inv_step);
       return static_cast<int>(std::min(std::max(index, 0.0), count - 1.0));
     };
     const auto last_index = [&](double centre, double origin, int count) {
-      const double index = std::ceil((centre + margin - origin) / level.step);
+      const double index = std::ceil((centre + margin - origin) * level.inv_step);
       return static_cast<int>(std::min(std::max(index, 0.0), count - 1.0));
     };
     q.first_column = first_index(p.u, level.x0, level.lattice_columns);
