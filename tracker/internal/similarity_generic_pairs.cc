@@ -1,3 +1,4 @@
+// GenericFactorPairs (similarity_pairs.h): the per-pair virtual path.
 #include <cmath>
 
 #include "tracker/internal/similarity_pairs.h"
