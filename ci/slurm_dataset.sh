@@ -66,7 +66,7 @@ munge_pid="$(cat "$work/munge/munged.pid")"
 # Slurm's munge plugin finds the socket through its config.
 sed -i "s|^AuthType=auth/munge|AuthType=auth/munge\nAuthInfo=socket=$socket|" "$SLURM_CONF"
 
-started=$(date +%s.%N)
+started=$(date +%s%N)
 slurmctld -f "$SLURM_CONF"
 slurmd -f "$SLURM_CONF"
 for _ in $(seq 1 60); do
@@ -74,7 +74,7 @@ for _ in $(seq 1 60); do
   sleep 0.5
 done
 sinfo -h -o %T | grep -q idle || { echo "slurm_dataset: the node never became idle" >&2; cat "$work"/*.log >&2; exit 1; }
-echo "slurm_dataset: cluster up in $(echo "$(date +%s.%N) - $started" | bc) s"
+echo "slurm_dataset: cluster up in $(( ($(date +%s%N) - started) / 1000000 )) ms"
 
 out="$work/dataset"
 array=$(sbatch --parsable --array="1-$shards" --output="$work/task-%a.log" \
