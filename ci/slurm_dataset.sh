@@ -68,7 +68,7 @@ sed -i "s|^AuthType=auth/munge|AuthType=auth/munge\nAuthInfo=socket=$socket|" "$
 
 started=$(date +%s%N)
 slurmctld -f "$SLURM_CONF"
-slurmd -f "$SLURM_CONF"
+slurmd -f "$SLURM_CONF" -N localhost
 for _ in $(seq 1 60); do
   sinfo -h -o %T 2>/dev/null | grep -q idle && break
   sleep 0.5
