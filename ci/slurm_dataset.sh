@@ -22,11 +22,14 @@ fi
 
 work="$(mktemp -d /tmp/handloop-slurm.XXXXXX)"
 export SLURM_CONF="$work/slurm.conf"
+# The daemons stop with the script, however it ends (the work directory stays on a
+# failure, for its logs).
 stop() {
   for pid_file in "$work/slurmd.pid" "$work/slurmctld.pid"; do
-    [ -f "$pid_file" ] && kill "$(cat "$pid_file")" 2>/dev/null || true
+    if [ -f "$pid_file" ]; then kill "$(cat "$pid_file")" 2>/dev/null || true; fi
   done
-  [ -n "${munge_pid:-}" ] && kill "$munge_pid" 2>/dev/null || true
+  if [ -n "${munge_pid:-}" ]; then kill "$munge_pid" 2>/dev/null || true; fi
+  sleep 1
 }
 trap stop EXIT
 
@@ -103,4 +106,6 @@ if [ "$sharded" != "$single" ]; then
   exit 1
 fi
 echo "slurm_dataset: $shards Slurm array tasks made the $count items one process makes ($single)"
+stop
+trap - EXIT
 rm -rf "$work"
