@@ -1,0 +1,139 @@
+#include "tracker/decision_forest.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <opencv2/imgproc.hpp>
+
+namespace handloop::tracker {
+namespace {
+
+using ::testing::HasSubstr;
+
+// A bar at `depth_mm`, seen at `scale` (pixels per mm at that depth): left third label
+// 1, middle 2, right third 3; a small disc above it label 4. What is where depends only
+// on the geometry around a pixel, in millimetres: the depth-invariant features see it
+// the same at any distance.
+ForestImage Scene(double depth_mm, int centre_x, int centre_y) {
+  ForestImage image{cv::Mat(240, 320, CV_16UC1, cv::Scalar(0)),
+                    cv::Mat(240, 320, CV_8UC1, cv::Scalar(0))};
+  const double px_per_mm = 224.5 / depth_mm;
+  const int half_width = static_cast<int>(std::lround(45 * px_per_mm));
+  const int half_height = static_cast<int>(std::lround(12 * px_per_mm));
+  for (int y = centre_y - half_height; y <= centre_y + half_height; ++y) {
+    for (int x = centre_x - half_width; x <= centre_x + half_width; ++x) {
+      if (x < 0 || y < 0 || x >= 320 || y >= 240) continue;
+      image.depth.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(depth_mm);
+      const double third = (x - (centre_x - half_width)) / (2.0 * half_width + 1);
+      image.labels.at<std::uint8_t>(y, x) = third < 1.0 / 3 ? 1 : third < 2.0 / 3 ? 2 : 3;
+    }
+  }
+  const int disc_y = centre_y - half_height - static_cast<int>(std::lround(20 * px_per_mm));
+  const int radius = static_cast<int>(std::lround(8 * px_per_mm));
+  cv::circle(image.depth, {centre_x, disc_y}, radius, cv::Scalar(depth_mm - 10), cv::FILLED);
+  cv::circle(image.labels, {centre_x, disc_y}, radius, cv::Scalar(4), cv::FILLED);
+  return image;
+}
+
+double Accuracy(const DecisionForest& forest, const ForestImage& image) {
+  const cv::Mat labels = forest.Classify(image.depth);
+  int right = 0, total = 0;
+  for (int y = 0; y < labels.rows; ++y) {
+    for (int x = 0; x < labels.cols; ++x) {
+      if (image.depth.at<std::uint16_t>(y, x) == 0) continue;
+      ++total;
+      right += labels.at<std::uint8_t>(y, x) == image.labels.at<std::uint8_t>(y, x) ? 1 : 0;
+    }
+  }
+  return static_cast<double>(right) / total;
+}
+
+ForestTrainingConfig SmallConfig(int threads) {
+  ForestTrainingConfig config;
+  config.max_depth = 12;
+  config.pixels_per_image = 300;
+  config.offsets_per_node = 40;
+  config.threads = threads;
+  return config;
+}
+
+std::vector<ForestImage> TrainingScenes() {
+  std::vector<ForestImage> images;
+  for (int i = 0; i < 12; ++i) {
+    images.push_back(Scene(300 + 20 * i, 120 + 7 * i, 130 + (i % 5) * 6));
+  }
+  return images;
+}
+
+TEST(DecisionForestTest, LearnsPartsThatGeneraliseAcrossDepthAndPosition) {
+  DecisionForest forest(SmallConfig(2));
+  const std::vector<ForestImage> images = TrainingScenes();
+  for (int tree = 0; tree < 3; ++tree) {
+    forest.AddTree(DecisionForest::TrainTree(images, forest.config(), tree));
+  }
+  EXPECT_GT(Accuracy(forest, images[3]), 0.9);
+  // One split cannot tell four parts apart: the accuracy above is learnt (measured:
+  // 0.97 / 0.95 / 0.97 against 0.52).
+  DecisionForest stump(SmallConfig(1));
+  ForestTrainingConfig shallow = SmallConfig(1);
+  shallow.max_depth = 1;
+  stump.AddTree(DecisionForest::TrainTree(images, shallow, 0));
+  EXPECT_LT(Accuracy(stump, Scene(250, 200, 150)), 0.7);
+  // Unseen: nearer (larger in the image) and elsewhere.
+  EXPECT_GT(Accuracy(forest, Scene(250, 200, 150)), 0.8);
+  EXPECT_GT(Accuracy(forest, Scene(520, 90, 110)), 0.8);
+  // Background stays 0.
+  const cv::Mat labels = forest.Classify(images[0].depth);
+  EXPECT_EQ(labels.at<std::uint8_t>(5, 5), 0);
+}
+
+TEST(DecisionForestTest, ATreeIsTheSameWhateverTheThreadCount) {
+  const std::vector<ForestImage> images = TrainingScenes();
+  const DecisionTree one = DecisionForest::TrainTree(images, SmallConfig(1), 0);
+  const DecisionTree two = DecisionForest::TrainTree(images, SmallConfig(2), 0);
+  ASSERT_EQ(one.nodes.size(), two.nodes.size());
+  ASSERT_GT(one.nodes.size(), 7u);
+  EXPECT_EQ(std::memcmp(one.nodes.data(), two.nodes.data(), one.nodes.size() * sizeof(ForestNode)),
+            0);
+  EXPECT_EQ(one.leaves, two.leaves);
+  // Another tree index draws another bag and other candidates.
+  const DecisionTree other = DecisionForest::TrainTree(images, SmallConfig(1), 1);
+  EXPECT_NE(std::memcmp(one.nodes.data(), other.nodes.data(),
+                        std::min(one.nodes.size(), other.nodes.size()) * sizeof(ForestNode)),
+            0);
+}
+
+TEST(DecisionForestTest, ModelFilesRoundTripAndDamageIsRefused) {
+  DecisionForest forest(SmallConfig(1));
+  const std::vector<ForestImage> images = TrainingScenes();
+  forest.AddTree(DecisionForest::TrainTree(images, forest.config(), 0));
+  forest.AddTree(DecisionForest::TrainTree(images, forest.config(), 1));
+  const std::string bytes = forest.Serialize();
+  const DecisionForest back = DecisionForest::Deserialize(bytes);
+  ASSERT_EQ(back.trees().size(), 2u);
+  EXPECT_EQ(back.config().max_depth, 12);
+  // Leaves are stored to 1/65535: the labels come out the same.
+  EXPECT_EQ(
+      cv::norm(back.Classify(images[2].depth), forest.Classify(images[2].depth), cv::NORM_INF),
+      0.0);
+  const auto refused = [](const std::string& damaged) {
+    try {
+      DecisionForest::Deserialize(damaged);
+    } catch (const std::invalid_argument& error) {
+      return std::string(error.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_THAT(refused("not a model"), HasSubstr("bad magic"));
+  EXPECT_THAT(refused(bytes.substr(0, bytes.size() / 2)), HasSubstr("forest model"));
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x40;
+  EXPECT_THAT(refused(flipped), HasSubstr("checksum"));
+  std::string version = bytes;
+  version[8] = 7;
+  EXPECT_THAT(refused(version), HasSubstr("version 7"));
+}
+
+}  // namespace
+}  // namespace handloop::tracker
