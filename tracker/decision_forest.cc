@@ -148,6 +148,7 @@ DecisionTree DecisionForest::TrainTree(const std::vector<ForestImage>& images,
     }
   }
   DecisionTree tree;
+  tree.index = tree_index;
   struct Work {
     int node;
     size_t begin, end;

@@ -47,6 +47,7 @@ struct ForestNode {
 };
 
 struct DecisionTree {
+  std::int32_t index = 0;  // which tree of the forest: it keys its bag and candidates
   std::vector<ForestNode> nodes;                         // nodes[0] is the root
   std::vector<std::array<float, kForestLabels>> leaves;  // class distributions
 };

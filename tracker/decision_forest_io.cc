@@ -63,6 +63,7 @@ std::string DecisionForest::Serialize() const {
   Put(&out, c.seed);
   Put(&out, static_cast<std::uint32_t>(trees_.size()));
   for (const DecisionTree& tree : trees_) {
+    Put(&out, tree.index);
     Put(&out, static_cast<std::uint32_t>(tree.nodes.size()));
     for (const ForestNode& node : tree.nodes) {
       for (const float value : {node.u[0], node.u[1], node.v[0], node.v[1], node.threshold}) {
@@ -114,6 +115,7 @@ DecisionForest DecisionForest::Deserialize(const std::string& bytes) {
   const std::uint32_t trees = reader.Get<std::uint32_t>("tree count");
   for (std::uint32_t t = 0; t < trees; ++t) {
     DecisionTree tree;
+    tree.index = reader.Get<std::int32_t>("tree index");
     const std::uint32_t nodes = reader.Get<std::uint32_t>("node count");
     if (nodes == 0 || nodes > body) throw std::invalid_argument("forest model: bad node count");
     tree.nodes.resize(nodes);

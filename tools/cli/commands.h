@@ -31,6 +31,9 @@ Command AddMergeCommand(CLI::App& parent);
 Command AddCompareCommand(CLI::App& parent);
 Command AddTrackCommand(CLI::App& parent);
 Command AddDatasetCommand(CLI::App& parent);
+Command AddTrainForestCommand(CLI::App& parent);
+Command AddMergeForestCommand(CLI::App& parent);
+Command AddEvalForestCommand(CLI::App& parent);
 
 // The tracker's KEY=VALUE settings as a help footer (run, suite, track).
 void AddTrackerKeysFooter(CLI::App* app);

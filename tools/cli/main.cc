@@ -15,9 +15,10 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "handloop 0.1.0");
   const std::vector<Command> commands = {
-      AddMeshCommand(app),    AddRenderCommand(app), AddDemoCommand(app),
-      AddRunCommand(app),     AddSuiteCommand(app),  AddMergeCommand(app),
-      AddCompareCommand(app), AddTrackCommand(app),  AddDatasetCommand(app)};
+      AddMeshCommand(app),        AddRenderCommand(app),      AddDemoCommand(app),
+      AddRunCommand(app),         AddSuiteCommand(app),       AddMergeCommand(app),
+      AddCompareCommand(app),     AddTrackCommand(app),       AddDatasetCommand(app),
+      AddTrainForestCommand(app), AddMergeForestCommand(app), AddEvalForestCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {

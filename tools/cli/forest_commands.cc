@@ -1,0 +1,245 @@
+// handloop train-forest, merge-forest, eval-forest: the decision forest
+// (tracker/decision_forest.h) trained on a finalized dataset (sim/DATASET.md), one tree
+// per job if wanted, merged, and evaluated per pixel.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <optional>
+
+#include "sim/input_error.h"
+#include "sim/preview.h"
+#include "tools/cli/commands.h"
+#include "tools/cli/text_files.h"
+#include "tracker/decision_forest.h"
+
+namespace handloop::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The dataset's items in order (manifest.jsonl), at most `limit` (0: all).
+std::vector<tracker::ForestImage> LoadItems(const fs::path& dir, int limit) {
+  const fs::path manifest = dir / "manifest.jsonl";
+  if (!fs::is_regular_file(manifest)) {
+    throw sim::InputError("--data '" + dir.string() +
+                          "': no manifest.jsonl (not a finalized dataset: handloop dataset "
+                          "--finalize)");
+  }
+  std::vector<tracker::ForestImage> items;
+  std::ifstream in(manifest);
+  std::string line;
+  while (std::getline(in, line) && (limit == 0 || static_cast<int>(items.size()) < limit)) {
+    nlohmann::json record;
+    try {
+      record = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::exception& error) {
+      throw sim::InputError(manifest.string() + ": not JSON: " + error.what());
+    }
+    tracker::ForestImage item;
+    for (const char* key : {"depth", "labels"}) {
+      const fs::path file = dir / record.at(key).at("path").get<std::string>();
+      cv::Mat image = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+      const int type = std::string(key) == "depth" ? CV_16UC1 : CV_8UC1;
+      if (image.empty() || image.type() != type) {
+        throw sim::InputError(file.string() + ": missing, unreadable or of another type");
+      }
+      (std::string(key) == "depth" ? item.depth : item.labels) = image;
+    }
+    items.push_back(std::move(item));
+  }
+  if (items.empty()) throw sim::InputError(manifest.string() + ": no items");
+  return items;
+}
+
+tracker::DecisionForest ReadForest(const fs::path& file) {
+  try {
+    return tracker::DecisionForest::Deserialize(ReadTextFile(file));
+  } catch (const std::invalid_argument& error) {
+    throw sim::InputError(file.string() + ": " + error.what());
+  }
+}
+
+void WriteForest(const tracker::DecisionForest& forest, const fs::path& file) {
+  std::error_code ignored;
+  if (file.has_parent_path()) fs::create_directories(file.parent_path(), ignored);
+  WriteTextFileAtomically(file, forest.Serialize());
+}
+
+}  // namespace
+
+Command AddTrainForestCommand(CLI::App& parent) {
+  struct Options {
+    std::string data, out;
+    int tree = -1;
+    int trees = 3;
+    int images = 0;
+    tracker::ForestTrainingConfig config;
+  };
+  auto options = std::make_shared<Options>();
+  options->config.threads = 2;
+  CLI::App* app = parent.add_subcommand(
+      "train-forest",
+      "Train the part-label decision forest on a finalized dataset (handloop dataset): every "
+      "tree, or with --tree K only tree K, as its own job (join with merge-forest). Trees are "
+      "bitwise the same whatever --threads");
+  app->add_option("--data", options->data, "Dataset directory")->required();
+  app->add_option("--out", options->out, "Model file to write")->required();
+  app->add_option("--tree", options->tree, "Train only this tree (0-based)")
+      ->check(CLI::Range(0, 1000));
+  app->add_option("--trees", options->trees, "Trees of the forest")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app->add_option("--images", options->images, "Use the first N items (default all)")
+      ->check(CLI::Range(1, 100000000));
+  app->add_option("--max-depth", options->config.max_depth)
+      ->capture_default_str()
+      ->check(CLI::Range(1, 40));
+  app->add_option("--pixels-per-image", options->config.pixels_per_image)
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  app->add_option("--offsets-per-node", options->config.offsets_per_node)
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  app->add_option("--thresholds-per-offset", options->config.thresholds_per_offset)
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  app->add_option("--min-samples-per-leaf", options->config.min_samples_per_leaf)
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  app->add_option("--seed", options->config.seed)->capture_default_str();
+  app->add_option("--threads", options->config.threads)
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
+  return {
+      app, [options] {
+        const std::vector<tracker::ForestImage> items = LoadItems(options->data, options->images);
+        tracker::DecisionForest forest(options->config);
+        const int first = options->tree >= 0 ? options->tree : 0;
+        const int last = options->tree >= 0 ? options->tree + 1 : options->trees;
+        for (int tree = first; tree < last; ++tree) {
+          forest.AddTree(tracker::DecisionForest::TrainTree(items, options->config, tree));
+          std::printf("train-forest: tree %d: %zu nodes, %zu leaves\n", tree,
+                      forest.trees().back().nodes.size(), forest.trees().back().leaves.size());
+        }
+        WriteForest(forest, options->out);
+        std::printf("train-forest: %d tree(s) on %zu images into %s (%zu bytes)\n", last - first,
+                    items.size(), options->out.c_str(), forest.Serialize().size());
+        return kExitOk;
+      }};
+}
+
+Command AddMergeForestCommand(CLI::App& parent) {
+  struct Options {
+    std::vector<std::string> models;
+    std::string out;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* app = parent.add_subcommand(
+      "merge-forest",
+      "Join model files of single trees (train-forest --tree K) into one forest, in tree "
+      "order; refuses other training configs and a tree twice");
+  app->add_option("models", options->models, "Model files")->required();
+  app->add_option("--out", options->out, "Model file to write")->required();
+  return {
+      app, [options] {
+        std::map<int, tracker::DecisionTree> trees;
+        std::optional<tracker::DecisionForest> first;
+        for (const std::string& file : options->models) {
+          tracker::DecisionForest forest = ReadForest(file);
+          if (!first) {
+            first = tracker::DecisionForest(forest.config());
+          } else if (tracker::DecisionForest(forest.config()).Serialize() != first->Serialize()) {
+            throw sim::InputError(file + ": trained with another config than " +
+                                  options->models.front());
+          }
+          for (const tracker::DecisionTree& tree : forest.trees()) {
+            if (!trees.emplace(tree.index, tree).second) {
+              throw sim::InputError(file + ": tree " + std::to_string(tree.index) +
+                                    " is in more than one input");
+            }
+          }
+        }
+        for (auto& [index, tree] : trees) first->AddTree(std::move(tree));
+        WriteForest(*first, options->out);
+        std::printf("merge-forest: %zu trees into %s\n", first->trees().size(),
+                    options->out.c_str());
+        return kExitOk;
+      }};
+}
+
+Command AddEvalForestCommand(CLI::App& parent) {
+  struct Options {
+    std::string model, data, overlays;
+    int images = 0;
+  };
+  auto options = std::make_shared<Options>();
+  CLI::App* app = parent.add_subcommand(
+      "eval-forest",
+      "Per-pixel accuracy and the confusion matrix of a forest on a dataset's foreground "
+      "pixels (depth in the working volume); label overlays of the first items with "
+      "--overlays DIR");
+  app->add_option("--model", options->model, "Model file")->required();
+  app->add_option("--data", options->data, "Finalized dataset directory")->required();
+  app->add_option("--images", options->images, "Use the first N items (default all)")
+      ->check(CLI::Range(1, 100000000));
+  app->add_option("--overlays", options->overlays, "Write label-overlay PNGs of 4 items here");
+  return {app, [options] {
+            const tracker::DecisionForest forest = ReadForest(options->model);
+            const std::vector<tracker::ForestImage> items =
+                LoadItems(options->data, options->images);
+            std::vector<std::vector<long>> confusion(tracker::kForestLabels,
+                                                     std::vector<long>(tracker::kForestLabels, 0));
+            long right = 0, total = 0;
+            for (size_t i = 0; i < items.size(); ++i) {
+              const cv::Mat predicted = forest.Classify(items[i].depth);
+              for (int y = 0; y < predicted.rows; ++y) {
+                for (int x = 0; x < predicted.cols; ++x) {
+                  const int z = items[i].depth.at<std::uint16_t>(y, x);
+                  if (z < forest.config().min_depth_mm || z > forest.config().max_depth_mm) {
+                    continue;
+                  }
+                  const int truth = items[i].labels.at<std::uint8_t>(y, x);
+                  const int guess = predicted.at<std::uint8_t>(y, x);
+                  ++confusion[truth][guess];
+                  ++total;
+                  right += truth == guess ? 1 : 0;
+                }
+              }
+              if (!options->overlays.empty() && i < 4) {
+                fs::create_directories(options->overlays);
+                cv::Mat colours, truth_colours, both;
+                cv::applyColorMap(predicted * 20, colours, cv::COLORMAP_JET);
+                colours.setTo(0, predicted == 0);
+                cv::applyColorMap(items[i].labels * 20, truth_colours, cv::COLORMAP_JET);
+                truth_colours.setTo(0, items[i].labels == 0);
+                cv::hconcat(truth_colours, colours, both);
+                char name[64];
+                std::snprintf(name, sizeof name, "overlay_%02zu.png", i);
+                cv::imwrite((fs::path(options->overlays) / name).string(), both);
+              }
+            }
+            std::printf(
+                "eval-forest: %zu images, %ld foreground pixels, per-pixel accuracy "
+                "%.2f%%\nconfusion (rows: truth 0-12, columns: predicted), %% of the "
+                "row:\n",
+                items.size(), total, total > 0 ? 100.0 * right / total : 0.0);
+            for (int truth = 0; truth < tracker::kForestLabels; ++truth) {
+              long row = 0;
+              for (long count : confusion[truth]) row += count;
+              std::printf("%3d |", truth);
+              for (long count : confusion[truth]) {
+                std::printf(" %5.1f", row > 0 ? 100.0 * count / row : 0.0);
+              }
+              std::printf("  (%ld)\n", row);
+            }
+            return kExitOk;
+          }};
+}
+
+}  // namespace handloop::cli
