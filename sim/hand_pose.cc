@@ -114,7 +114,14 @@ std::map<std::string, PoseDegrees, std::less<>> MakeNamedPoses() {
                       {"pinky_mcp_flex", 22},  {"pinky_pip_flex", 30},  {"pinky_dip_flex", 14}};
   PoseDegrees fist;
   for (const char* finger : {"index", "middle", "ring", "pinky"}) AddCurledFinger(finger, &fist);
+  // The thumb across the middle phalanges, resting on them: the folded thumb of the
+  // other poses (40, 25, 45 degrees) sinks its proximal phalanx 6.4 mm into the
+  // curled middle finger's skin (hand_pose_test.cc); raised out of the palm 10 degrees
+  // more, 5 less flexed at the CMC and 5 more at the MCP it touches them (within 0.1 mm).
   AddFoldedThumb(&fist);
+  fist["thumb_cmc_flex"] = 35;
+  fist["thumb_cmc_abd"] = 35;
+  fist["thumb_mcp_flex"] = 50;
   poses["fist"] = fist;
 
   // Pointing: the index out, the thumb relaxed beside the hand (count_1 folds it).

@@ -3,11 +3,17 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iostream>
+#include <vector>
 
+#include "sim/hand_rig.h"
 #include "sim/hand_skeleton.h"
 #include "sim/input_error.h"
+#include "sim/mesh_generator.h"
+#include "sim/skinning.h"
 
 namespace handloop::sim {
 namespace {
@@ -49,6 +55,65 @@ TEST(HandPose, AllNamedPosesExistAndAreWithinLimits) {
     EXPECT_NO_THROW(CheckWithinLimits(*pose, name));
   }
   EXPECT_NE(FindNamedPose("fist")->dofs, FindNamedPose("open")->dofs);
+}
+
+// How deep (mm) the thumb's skin sinks into the four fingers' skin on the default
+// mesh posed in `pose`: for every thumb vertex, the distance behind the tangent plane
+// of the nearest finger vertex (the plane of its area-weighted normal), the largest;
+// negative when the thumb stays clear of the fingers (minus the smallest gap).
+double ThumbPenetrationMm(const HandPose& pose) {
+  static const HandRig rig = BuildRig(GenerateHandMesh(HandShape(), Side::kRight), Side::kRight);
+  const std::size_t count = rig.mesh.vertices.size();
+  std::vector<float> xyz(3 * count);
+  SkinVertices(rig, PoseSkeleton(rig, pose), xyz.data());
+  const auto vertex = [&xyz](int i) {
+    return Eigen::Vector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+  };
+  std::vector<Eigen::Vector3d> normals(count, Eigen::Vector3d::Zero());
+  for (const Eigen::Vector3i& t : rig.mesh.triangles) {
+    const Eigen::Vector3d n = (vertex(t[1]) - vertex(t[0])).cross(vertex(t[2]) - vertex(t[0]));
+    for (int k = 0; k < 3; ++k) normals[t[k]] += n;
+  }
+  // The thumb's phalanges against the fingers' middle and distal phalanges (the
+  // vertices' dominant skin joint), away from the webs where the skins join.
+  const auto dominant = [](std::size_t i) {
+    const SkinInfluences& skin = rig.mesh.skin[i];
+    return skin
+        .joints[std::max_element(skin.weights.begin(), skin.weights.end()) - skin.weights.begin()];
+  };
+  std::vector<int> thumb, fingers;
+  for (std::size_t i = 0; i < count; ++i) {
+    const int joint = dominant(i);
+    if (joint >= kThumbMcp && joint <= kThumbTip) thumb.push_back(static_cast<int>(i));
+    for (int pip : {kIndexPip, kMiddlePip, kRingPip, kPinkyPip}) {
+      if (joint >= pip && joint <= pip + 2) fingers.push_back(static_cast<int>(i));
+    }
+  }
+  double deepest = -1e9;
+  for (int i : thumb) {
+    const Eigen::Vector3d p = vertex(i);
+    int nearest = fingers.front();
+    for (int j : fingers) {
+      if ((vertex(j) - p).squaredNorm() < (vertex(nearest) - p).squaredNorm()) nearest = j;
+    }
+    const double behind = -(p - vertex(nearest)).dot(normals[nearest].normalized());
+    deepest = std::max(deepest, behind);
+  }
+  return deepest;
+}
+
+// The fist's thumb rests on the curled fingers instead of inside them: a physically
+// possible ground truth (the tracker's collision term fires on interpenetration). The
+// other poses' folded thumb (count_1 sinks 6.4 mm into the curled middle finger, as the
+// fist did) and the rest are printed.
+TEST(HandPose, FistThumbRestsOnTheFingersWithoutSinkingIn) {
+  const double fist = ThumbPenetrationMm(*FindNamedPose("fist"));
+  EXPECT_LE(fist, 1.5);   // at most skin pressed flat
+  EXPECT_GE(fist, -2.0);  // touching: the thumb lies on the fingers
+  for (const char* name : {"count_1", "count_2", "v_sign", "pinch"}) {
+    std::cout << name << ": thumb " << ThumbPenetrationMm(*FindNamedPose(name))
+              << " mm into the fingers\n";
+  }
 }
 
 TEST(HandPose, GlobalTransformRoundTripsThroughEulerAngles) {
