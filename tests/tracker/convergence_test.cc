@@ -98,10 +98,14 @@ TEST(ConvergenceTest, AnatomicalEnergyReachesElevenPosesIncludingPinchFromAnOffs
   EXPECT_EQ(ConvergedPoses(poses, AnatomicalEnergy()), poses);
 }
 
-// Not yet with the anatomical energy for the fist: 11.2 mm from this start (count_1, 5.6
-// mm, passes here); 8 of 24 seeded starts converge (convergence_sweep_test.cc). At the
+// Not yet with the anatomical energy for the fist: 8.6 mm from this start (count_1, 5.6
+// mm, passes here); 10 of 24 seeded starts converge (convergence_sweep_test.cc). The
+// simulator's fist used to sink the thumb 6.4 mm into the middle finger (11.2 mm, 8 of
+// 24, then); with the thumb resting on the fingers the truth is collision-free. At the
 // truth the single-DOF scans show flat MCP valleys (ring and pinky open 30 degrees for
 // 0.002 of energy), so from 10-20 degrees off they stay open (tracker/README.md).
+// Collision weight 5 with thumb contact 1 reaches 7.6 mm here but not more seeded
+// starts (fist 11 of 24, count_1 14 instead of 20): not adopted.
 TEST(ConvergenceTest, DISABLED_AnatomicalEnergyReachesTheFistFromAnOffsetStart) {
   const std::vector<std::string> poses = {"fist", "count_1"};
   EXPECT_EQ(ConvergedPoses(poses, AnatomicalEnergy()), poses);
