@@ -116,7 +116,7 @@ std::map<std::string, PoseDegrees, std::less<>> MakeNamedPoses() {
   for (const char* finger : {"index", "middle", "ring", "pinky"}) AddCurledFinger(finger, &fist);
   // The thumb across the middle phalanges, resting on them: the folded thumb of the
   // other poses (40, 25, 45 degrees) sinks its proximal phalanx 6.4 mm into the
-  // curled middle finger's skin (hand_pose_test.cc); raised out of the palm 10 degrees
+  // curled middle finger's skin (hand_pose_test.cc; count_1 too); raised out of the palm 10 degrees
   // more, 5 less flexed at the CMC and 5 more at the MCP it touches them (within 0.1 mm).
   AddFoldedThumb(&fist);
   fist["thumb_cmc_flex"] = 35;
@@ -157,6 +157,9 @@ std::map<std::string, PoseDegrees, std::less<>> MakeNamedPoses() {
     for (int i = count; i < 4; ++i) AddCurledFinger(fingers[i], &pose);
     AddFoldedThumb(&pose);
     if (count == 4) pose["thumb_cmc_flex"] = 50, pose["thumb_mcp_flex"] = 55;
+    // count_1 curls the middle finger as the fist does: the fist's thumb (see there).
+    if (count == 1)
+      pose["thumb_cmc_flex"] = 35, pose["thumb_cmc_abd"] = 35, pose["thumb_mcp_flex"] = 50;
     poses["count_" + std::to_string(count)] = pose;
   }
   poses["count_5"] = {

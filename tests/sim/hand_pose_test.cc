@@ -102,15 +102,17 @@ double ThumbPenetrationMm(const HandPose& pose) {
   return deepest;
 }
 
-// The fist's thumb rests on the curled fingers instead of inside them: a physically
-// possible ground truth (the tracker's collision term fires on interpenetration). The
-// other poses' folded thumb (count_1 sinks 6.4 mm into the curled middle finger, as the
-// fist did) and the rest are printed.
-TEST(HandPose, FistThumbRestsOnTheFingersWithoutSinkingIn) {
-  const double fist = ThumbPenetrationMm(*FindNamedPose("fist"));
-  EXPECT_LE(fist, 1.5);   // at most skin pressed flat
-  EXPECT_GE(fist, -2.0);  // touching: the thumb lies on the fingers
-  for (const char* name : {"count_1", "count_2", "v_sign", "pinch"}) {
+// The thumb of the fist and count_1 (folded over a curled middle finger) rests on the
+// fingers instead of inside them: a physically possible ground truth (the tracker's
+// collision term fires on interpenetration). Both sank 6.4 mm before. The other poses
+// with a folded thumb are printed (clear of the fingers).
+TEST(HandPose, FoldedThumbRestsOnTheCurledFingersWithoutSinkingIn) {
+  for (const char* name : {"fist", "count_1"}) {
+    const double depth = ThumbPenetrationMm(*FindNamedPose(name));
+    EXPECT_LE(depth, 1.5) << name;   // at most skin pressed flat
+    EXPECT_GE(depth, -2.0) << name;  // touching: the thumb lies on the fingers
+  }
+  for (const char* name : {"count_2", "count_3", "v_sign", "pinch"}) {
     std::cout << name << ": thumb " << ThumbPenetrationMm(*FindNamedPose(name))
               << " mm into the fingers\n";
   }

@@ -100,12 +100,12 @@ TEST(ConvergenceTest, AnatomicalEnergyReachesElevenPosesIncludingPinchFromAnOffs
 
 // Not yet with the anatomical energy for the fist: 8.6 mm from this start (count_1, 5.6
 // mm, passes here); 10 of 24 seeded starts converge (convergence_sweep_test.cc). The
-// simulator's fist used to sink the thumb 6.4 mm into the middle finger (11.2 mm, 8 of
-// 24, then); with the thumb resting on the fingers the truth is collision-free. At the
-// truth the single-DOF scans show flat MCP valleys (ring and pinky open 30 degrees for
-// 0.002 of energy), so from 10-20 degrees off they stay open (tracker/README.md).
-// Collision weight 5 with thumb contact 1 reaches 7.6 mm here but not more seeded
-// starts (fist 11 of 24, count_1 14 instead of 20): not adopted.
+// simulator's fist and count_1 used to sink the thumb 6.4 mm into the middle finger
+// (fist 11.2 mm, 8 of 24, then). At the truth the single-DOF scans show flat MCP
+// valleys (ring and pinky open 30 degrees for 0.002 of energy), so from 10-20 degrees
+// off they stay open (tracker/README.md). Collision weight 5 with thumb contact 1.0
+// (the 0.7 made up for the impossible fist) reaches 7.6 mm here and 265 of 288 seeded
+// runs (notes/fist.md); not the preset yet.
 TEST(ConvergenceTest, DISABLED_AnatomicalEnergyReachesTheFistFromAnOffsetStart) {
   const std::vector<std::string> poses = {"fist", "count_1"};
   EXPECT_EQ(ConvergedPoses(poses, AnatomicalEnergy()), poses);
