@@ -19,11 +19,11 @@ motion:
     - {t: 2.6, pose: open}
 # Set from what the depth-only tracker (paper energy, 2 particles, 10 iterations)
 # measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 16.14 mm, 66.1% of frames under 20 mm, 0 frames lost, 195973 pairs per frame.
+# 14.80 mm, 74.4% of frames under 20 mm, 0 frames lost, 202238 pairs per frame.
 criteria:
-  tip_error_mm_mean: {max: 18.3}
-  pct_frames_tip_error_below_mm.20: {min: 61.1}
+  tip_error_mm_mean: {max: 16.8}
+  pct_frames_tip_error_below_mm.20: {min: 69.4}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 225369}
+  counters_per_frame_mean.gaussian_pairs: {max: 232574}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

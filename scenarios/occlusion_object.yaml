@@ -31,5 +31,5 @@ criteria:
   pct_frames_tip_error_below_mm.20: {min: 71.6}
   frames_lost: {max: 15}
   counters_per_frame_mean.gaussian_pairs: {max: 326362}
-  tracker_ms_p95: {max: 46}  # wall clock: reported, optional
+  tracker_ms_p95: {max: 31}  # wall clock: reported, optional
 expect: pass

@@ -25,13 +25,13 @@ EnergySettings PaperEnergy() { return EnergySettings(); }
 
 EnergySettings AnatomicalEnergy() {
   EnergySettings settings;
-  settings.weights.collision = 3.0;
+  settings.weights.collision = 5.0;
   settings.weights.coupling = 0.3;
   settings.weights.abduction_flexion = 0.3;
   settings.options.exclusivity.cap_scale = 0.5;
   settings.options.exclusivity.sharpness = 4.0;
   settings.options.collision_contact = 1.0;
-  settings.options.collision_thumb_contact_scale = 0.7;
+  settings.options.collision_thumb_contact_scale = 1.0;
   settings.options.collision_sigma_scale = 1.0;
   settings.options.surface_depth_scale = 1.0;
   return settings;

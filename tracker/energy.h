@@ -47,9 +47,10 @@ struct EnergySettings {
 // The paper's energy: the defaults.
 EnergySettings PaperEnergy();
 // The best measured on the simulator's named poses (tests/tracker/convergence_test.cc:
-// 11 of 12 converge against 4, the sweep 256 / 288 runs against 252 without the thumb
-// contact): w_c 3, w_cpl 0.3, w_abf 0.3, exclusivity cap 0.5 (sharpness 4), collisions
-// beyond contact 1.0 (0.7 between thumb and fingers), the other options the paper's.
+// 12 of 12 converge against 4, the sweep 265 / 288 runs): w_c 5, w_cpl 0.3, w_abf 0.3,
+// exclusivity cap 0.5 (sharpness 4), collisions beyond contact 1.0 (thumb-finger pairs
+// too: the 0.7 there made up for the simulator's fist sinking the thumb into the middle
+// finger), the other options the paper's.
 EnergySettings AnatomicalEnergy();
 
 struct EnergyParts {

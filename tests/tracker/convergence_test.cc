@@ -89,7 +89,7 @@ TEST(ConvergenceTest, ReachesOpenPosesFromAnOffsetStart) {
 }
 
 // The anatomical energy (tracker/README.md, "Convergence"): soft exclusivity in E_sim,
-// collisions beyond contact weighted 3, the DIP-PIP coupling and the MCP abduction
+// collisions beyond contact weighted 5, the DIP-PIP coupling and the MCP abduction
 // limit in flexion.
 TEST(ConvergenceTest, AnatomicalEnergyReachesElevenPosesIncludingPinchFromAnOffsetStart) {
   const std::vector<std::string> poses = {"open",    "relaxed", "count_3", "tiger_grasp",
@@ -98,15 +98,12 @@ TEST(ConvergenceTest, AnatomicalEnergyReachesElevenPosesIncludingPinchFromAnOffs
   EXPECT_EQ(ConvergedPoses(poses, AnatomicalEnergy()), poses);
 }
 
-// Not yet with the anatomical energy for the fist: 8.6 mm from this start (count_1, 5.6
-// mm, passes here); 10 of 24 seeded starts converge (convergence_sweep_test.cc). The
-// simulator's fist and count_1 used to sink the thumb 6.4 mm into the middle finger
-// (fist 11.2 mm, 8 of 24, then). At the truth the single-DOF scans show flat MCP
-// valleys (ring and pinky open 30 degrees for 0.002 of energy), so from 10-20 degrees
-// off they stay open (tracker/README.md). Collision weight 5 with thumb contact 1.0
-// (the 0.7 made up for the impossible fist) reaches 7.6 mm here and 265 of 288 seeded
-// runs (notes/fist.md); not the preset yet.
-TEST(ConvergenceTest, DISABLED_AnatomicalEnergyReachesTheFistFromAnOffsetStart) {
+// The fist (with count_1 again): 7.6 mm from this start, 11 of 24 seeded starts
+// (convergence_sweep_test.cc). Narrow: with collision weight 3-4.5 the fist ends 8.4 mm
+// from here (the ring and pinky MCP valleys are flat at the truth, tracker/README.md),
+// and before the simulator's fist and count_1 stopped sinking the thumb 6.4 mm into the
+// middle finger it was 11.2 mm.
+TEST(ConvergenceTest, AnatomicalEnergyReachesTheFistFromAnOffsetStart) {
   const std::vector<std::string> poses = {"fist", "count_1"};
   EXPECT_EQ(ConvergedPoses(poses, AnatomicalEnergy()), poses);
 }

@@ -255,7 +255,7 @@ TEST_F(EnergyGradientTest, FullAnatomicalEnergy) {
     EnergyParts parts;
     energy.Evaluate(pose, &analytic, &parts);
     EXPECT_NEAR(parts.total,
-                parts.similarity - 3.0 * parts.collision - 0.2 * parts.limits - parts.smoothness -
+                parts.similarity - 5.0 * parts.collision - 0.2 * parts.limits - parts.smoothness -
                     0.3 * parts.coupling - 0.3 * parts.abduction_flexion,
                 1e-12);
     const auto value = [&](const Pose& p) { return energy.Evaluate(p, nullptr); };

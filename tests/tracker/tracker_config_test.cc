@@ -43,13 +43,13 @@ TEST(TrackerConfigTest, SetsEveryKindOfKey) {
 
 // The anatomical energy (energy.h) from keys alone.
 TEST(TrackerConfigTest, EnergyKeysSetTheAnatomicalEnergy) {
-  const TrackerConfig config = TrackerConfigFromMap({{"weight_collision", "3"},
+  const TrackerConfig config = TrackerConfigFromMap({{"weight_collision", "5"},
                                                      {"weight_coupling", "0.3"},
                                                      {"weight_abduction_flexion", "0.3"},
                                                      {"exclusivity_cap", "0.5"},
                                                      {"exclusivity_sharpness", "4"},
                                                      {"collision_contact", "1"},
-                                                     {"collision_thumb_contact_scale", "0.7"},
+                                                     {"collision_thumb_contact_scale", "1"},
                                                      {"collision_sigma_scale", "1"},
                                                      {"surface_depth_scale", "1"},
                                                      {"coupling_ratio", "0.6666666666666666"},
