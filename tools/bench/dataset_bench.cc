@@ -4,12 +4,11 @@
 //   BM_DatasetItem: DatasetGenerator::Worker::Make on the default config (one shape,
 //     `senz3d`): sampling, skinning, rendering and the sensor model; counter items/s.
 //   BM_DatasetItemPng: the same plus encoding the depth and label PNGs as the writer
-//     does (zlib level 1).
+//     does by default (sim/internal/png_writer.h, level 0).
 #include <benchmark/benchmark.h>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include "sim/dataset.h"
+#include "sim/internal/png_writer.h"
 
 namespace handloop::sim {
 namespace {
@@ -27,12 +26,11 @@ void DatasetItemBench(benchmark::State& state, bool encode) {
   DatasetGenerator::Worker worker = Generator().MakeWorker();
   DatasetItem item;
   std::uint64_t index = 0;
-  std::vector<std::uint8_t> bytes;
   for (auto _ : state) {
     worker.Make(index++ % 1000, &item);
     if (encode) {
-      cv::imencode(".png", item.depth, bytes, {cv::IMWRITE_PNG_COMPRESSION, 1});
-      cv::imencode(".png", item.labels, bytes, {cv::IMWRITE_PNG_COMPRESSION, 1});
+      benchmark::DoNotOptimize(internal::EncodeGreyPng(item.depth, 0).size());
+      benchmark::DoNotOptimize(internal::EncodeGreyPng(item.labels, 0).size());
     }
     benchmark::DoNotOptimize(item.depth.data);
   }
