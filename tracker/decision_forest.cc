@@ -6,19 +6,15 @@
 #include <stdexcept>
 #include <thread>
 
+#include "tracker/internal/splitmix.h"
+
 namespace handloop::tracker {
 namespace {
 
-std::uint64_t SplitMix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
 // A pure function of its keys: training draws depend on nothing else.
 std::uint64_t Hash(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
-  return SplitMix(SplitMix(SplitMix(SplitMix(seed) ^ a) ^ b) ^ c);
+  return internal::SplitMix64(
+      internal::SplitMix64(internal::SplitMix64(internal::SplitMix64(seed) ^ a) ^ b) ^ c);
 }
 
 float Uniform(std::uint64_t bits) { return static_cast<float>((bits >> 40) * (1.0 / (1 << 24))); }

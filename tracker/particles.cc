@@ -3,15 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
+#include "tracker/internal/splitmix.h"
+
 namespace handloop::tracker {
 namespace {
 
-std::uint64_t SplitMix64(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
+using internal::SplitMix64;
 
 // (0, 1]: never 0, so the logarithm below is finite.
 double Unit(std::uint64_t bits) { return (static_cast<double>(bits >> 11) + 1.0) * 0x1.0p-53; }
