@@ -1,5 +1,12 @@
 include(GoogleTest)
 
+# The forest of the tests that run the real tracker through the tools (late fusion):
+# a fixture any of them pulls in, handed over in HANDLOOP_FOREST.
+set(test_forest ${PROJECT_BINARY_DIR}/test_forest/test.forest)
+add_test(NAME test_forest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/make_test_forest.sh
+  $<TARGET_FILE:handloop> ${PROJECT_BINARY_DIR}/test_forest)
+set_tests_properties(test_forest PROPERTIES FIXTURES_SETUP test_forest LABELS unit TIMEOUT 600)
+
 # One test program per module; every test carries the CTest label `unit`.
 file(GLOB sim_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/internal/*_test.cc)
@@ -29,7 +36,8 @@ file(GLOB tools_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools
 add_executable(tools_test ${tools_test_sources})
 target_include_directories(tools_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(tools_test PRIVATE handloop_tracker_adapter GTest::gtest_main GTest::gmock)
-gtest_discover_tests(tools_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(tools_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
+  FIXTURES_REQUIRED test_forest ENVIRONMENT HANDLOOP_FOREST=${test_forest})
 
 # Tests that run the handloop program itself.
 add_executable(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli_test.cc
@@ -48,7 +56,8 @@ target_link_libraries(cli_test PRIVATE handloop_sim GTest::gtest_main GTest::gmo
 target_compile_definitions(cli_test PRIVATE HANDLOOP_CLI="$<TARGET_FILE:handloop>"
   HANDLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test handloop)
-gtest_discover_tests(cli_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
+  FIXTURES_REQUIRED test_forest ENVIRONMENT HANDLOOP_FOREST=${test_forest})
 
 # The scenario library: one CTest test per scenarios/*.yaml (label `scenario`), each
 # `handloop run FILE --report BUILD/scenario_reports/NAME`; it fails when the verdict

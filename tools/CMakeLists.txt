@@ -3,6 +3,11 @@ file(GLOB adapter_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/adapter/
 add_library(handloop_tracker_adapter STATIC ${adapter_sources})
 target_include_directories(handloop_tracker_adapter PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(handloop_tracker_adapter PUBLIC handloop_sim handloop_tracker)
+# Where the default forest is looked for (tools/adapter/tracker_adapter.h): ci/forest.sh
+# trains it into the build tree; an install puts it beside the meshes.
+target_compile_definitions(handloop_tracker_adapter PRIVATE
+  HANDLOOP_BUILT_FOREST="${PROJECT_BINARY_DIR}/models/default.forest"
+  HANDLOOP_INSTALLED_FOREST="${CMAKE_INSTALL_FULL_DATADIR}/handloop/models/default.forest")
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(handloop ${cli_sources})

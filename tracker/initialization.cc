@@ -74,23 +74,33 @@ std::vector<Pose> InitialPoses(const HandModel& model, const HandBlob& blob) {
   return poses;
 }
 
-InitializationResult InitializeFromBlob(Energy& energy, const HandBlob& blob,
+InitializationResult InitializeFromBlob(Energy& energy, Energy* guided, const HandBlob& blob,
                                         const InitializationConfig& config,
                                         const OptimizerConfig& optimizer) {
   energy.smoothness().ClearHistory();
+  if (guided != nullptr) guided->smoothness().ClearHistory();
   OptimizerConfig trial = optimizer;
   trial.iterations = config.iterations;
   InitializationResult result;
   bool first = true;
+  const auto consider = [&](const Pose& pose, double depth_energy, bool from_guided) {
+    if (first || depth_energy > result.energy) {
+      result.pose = pose;
+      result.energy = depth_energy;
+      result.guided = from_guided;
+      first = false;
+    }
+  };
   for (const Pose& start : InitialPoses(energy.model(), blob)) {
     const OptimizerResult optimized = MaximizeEnergy(energy, start, trial);
     ++result.trials;
     result.iterations += optimized.iterations;
-    if (first || optimized.energy > result.energy) {
-      result.pose = optimized.pose;
-      result.energy = optimized.energy;
-      first = false;
-    }
+    consider(optimized.pose, optimized.energy, false);
+    if (guided == nullptr) continue;
+    const OptimizerResult labelled = MaximizeEnergy(*guided, start, trial);
+    ++result.trials;
+    result.iterations += labelled.iterations;
+    consider(labelled.pose, energy.Evaluate(labelled.pose, nullptr), true);
   }
   OptimizerConfig final_stage = optimizer;
   final_stage.iterations = config.final_iterations;

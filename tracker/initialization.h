@@ -25,16 +25,26 @@ std::vector<Pose> InitialPoses(const HandModel& model, const HandBlob& blob);
 struct InitializationResult {
   Pose pose = Pose::Zero();
   double energy = 0.0;
-  int trials = 0;
-  int iterations = 0;  // gradient evaluations, all trials together
+  int trials = 0;       // optimizations of a start pose, on either energy
+  int iterations = 0;   // gradient evaluations, all trials together
+  bool guided = false;  // the winning trial ran on the detection-guided energy
 };
 
 // Optimizes every trial for config.iterations, then the best (highest energy, the
 // first on ties) for config.final_iterations more. The energy's image must be set;
 // its smoothness history is cleared (there is no motion to be smooth with).
-InitializationResult InitializeFromBlob(Energy& energy, const HandBlob& blob,
+// guided, when not null, is the detection-guided energy on the same frame (labelled
+// quads): every trial is then also optimized on it and its result scored by `energy`,
+// so labels can pick the orientation the depth alone cannot tell (palm toward or away,
+// which end is the wrist); the final stage stays on `energy`. Its history is cleared too.
+InitializationResult InitializeFromBlob(Energy& energy, Energy* guided, const HandBlob& blob,
                                         const InitializationConfig& config,
                                         const OptimizerConfig& optimizer);
+inline InitializationResult InitializeFromBlob(Energy& energy, const HandBlob& blob,
+                                               const InitializationConfig& config,
+                                               const OptimizerConfig& optimizer) {
+  return InitializeFromBlob(energy, nullptr, blob, config, optimizer);
+}
 
 // R = Rz Ry Rx as the pose's three global rotation DOFs (tracker/pose.h).
 Eigen::Vector3d EulerXyzFromRotation(const Eigen::Matrix3d& rotation);

@@ -23,7 +23,8 @@ struct Particle {
 
 // config.count particles for frame `frame`: particle 0 with alpha = alpha_mean for
 // every DOF, the others with alpha_ij ~ N(alpha_mean, alpha_sigma^2) drawn as a pure
-// function of (seed, frame, i, j). All depth-only for now.
+// function of (seed, frame, i, j). All depth-only: the Tracker names the
+// detection-guided ones (late fusion, the last of the set).
 std::vector<Particle> ExtrapolatedParticles(const Pose& previous, const Pose& before_previous,
                                             const ParticleConfig& config, std::int64_t frame);
 

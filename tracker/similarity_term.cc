@@ -5,6 +5,7 @@
 #include <cstring>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "tracker/internal/gaussian_grid.h"
 #include "tracker/internal/similarity_pairs.h"
@@ -22,6 +23,28 @@ double DepthSimilarityFactor::Factor(const PosedGaussian& model, double model_de
   const double difference = model_depth - image.depth;
   const double support = 2.0 * model.sigma;
   if (std::abs(difference) >= support) {
+    *d_factor_d_depth = 0.0;
+    return 0.0;
+  }
+  *d_factor_d_depth = difference > 0.0 ? -1.0 / support : difference < 0.0 ? 1.0 / support : 0.0;
+  return 1.0 - std::abs(difference) / support;
+}
+
+LabelSimilarityFactor::LabelSimilarityFactor(double radius_of_influence_mm)
+    : radius_(radius_of_influence_mm) {
+  if (!(radius_ > 0.0 && std::isfinite(radius_))) {
+    throw std::invalid_argument(
+        "LabelSimilarityFactor: the radius of influence must be finite "
+        "and > 0, got " +
+        std::to_string(radius_));
+  }
+}
+
+double LabelSimilarityFactor::Factor(const PosedGaussian& model, double model_depth,
+                                     const ImageGaussian& image, double* d_factor_d_depth) const {
+  const double difference = model_depth - image.depth;
+  const double support = 2.0 * radius_;
+  if (model.label != image.label || std::abs(difference) >= support) {
     *d_factor_d_depth = 0.0;
     return 0.0;
   }

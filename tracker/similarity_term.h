@@ -5,8 +5,8 @@
 // Gaussians project scaled-orthographically: mu_p = K mu_h, sigma_p = sigma_h f / z with
 // f = sqrt(fx fy) (the paper's single focal length), surface depth d_p = z - k sigma_h
 // (k = 1 in the paper, surface_depth_scale here).
-// The factor is pluggable: the depth factor of equation 6 here, the label factor of
-// section 4.3 with the forest (issue 6).
+// The factor is pluggable: the depth factor of equation 6 (the depth-only energy) or
+// the label factor of section 4.3 (the detection-guided energy).
 #ifndef HANDLOOP_TRACKER_SIMILARITY_TERM_H_
 #define HANDLOOP_TRACKER_SIMILARITY_TERM_H_
 
@@ -62,6 +62,29 @@ class DepthSimilarityFactor : public SimilarityFactor {
     form->match_labels = false;
     return true;
   }
+};
+
+// Section 4.3's label similarity factor, for the detection-guided energy: 0 when the
+// labels differ (the model Gaussian's preassigned part against the quad's majority
+// forest label) or |d_p - d_q| >= 2 R_i, else 1 - |d_p - d_q| / (2 R_i). R_i, the radius
+// of influence, is 200 mm in the paper: far wider than the depth factor's 2 sigma_h,
+// so labels pull a model part onto its detected part from well off the surface.
+class LabelSimilarityFactor : public SimilarityFactor {
+ public:
+  // Throws std::invalid_argument unless radius_of_influence_mm is finite and > 0.
+  explicit LabelSimilarityFactor(double radius_of_influence_mm = 200.0);
+  double Factor(const PosedGaussian& model, double model_depth, const ImageGaussian& image,
+                double* d_factor_d_depth) const override;
+  double DepthSupport(const PosedGaussian& /*model*/) const override { return 2.0 * radius_; }
+  bool GetLinearDepthForm(const PosedGaussian& model, LinearDepthForm* form) const override {
+    form->support = DepthSupport(model);
+    form->match_labels = true;
+    return true;
+  }
+  double radius_of_influence_mm() const { return radius_; }
+
+ private:
+  double radius_;
 };
 
 // Soft exclusivity (not in the paper): image Gaussian q counts T_q g(A_q / T_q)

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -12,6 +14,7 @@
 #include "tracker/initialization.h"
 #include "tracker/optimizer.h"
 #include "tracker/particles.h"
+#include "tracker/quad_labels.h"
 
 namespace handloop::tracker {
 namespace {
@@ -33,7 +36,31 @@ void CheckIntrinsics(const CameraIntrinsics& k) {
   }
 }
 
+std::shared_ptr<const DecisionForest> ForestFor(const TrackerConfig& config,
+                                                std::shared_ptr<const DecisionForest> forest) {
+  if (config.detection.mode != TrackerMode::kLateFusion) return nullptr;
+  if (forest) return forest;
+  if (config.detection.forest_path.empty()) {
+    throw std::invalid_argument(
+        "Tracker: late_fusion needs a decision forest: pass one, set the key forest=PATH, or "
+        "choose mode=depth_only");
+  }
+  return LoadDecisionForest(config.detection.forest_path);
+}
+
 }  // namespace
+
+std::shared_ptr<const DecisionForest> LoadDecisionForest(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::invalid_argument("decision forest " + path + ": cannot be read");
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  try {
+    return std::make_shared<const DecisionForest>(DecisionForest::Deserialize(bytes.str()));
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument("decision forest " + path + ": " + error.what());
+  }
+}
 
 std::string_view TrackingStatusName(TrackingStatus status) {
   switch (status) {
@@ -50,13 +77,16 @@ std::string_view TrackingStatusName(TrackingStatus status) {
 struct Tracker::State {
   CameraIntrinsics intrinsics;
   TrackerConfig config;
+  std::shared_ptr<const DecisionForest> forest;  // late fusion only
   HandModel model;
   HandScales scales;
   DepthGaussiansBuilder builder;
   DepthGaussians gaussians;
-  // One energy per worker thread; every particle's result is independent of which
-  // one it ran on (they hold the same model, image and history).
+  // One energy per worker thread, depth-only and (late fusion) detection-guided;
+  // every particle's result is independent of which worker ran it (they hold the
+  // same model, image and history).
   std::vector<Energy> energies;
+  std::vector<Energy> guided_energies;
   std::int64_t frames = 0;
   bool has_pose = false;
   bool lost = true;  // initialize on the next frame with a blob
@@ -65,9 +95,10 @@ struct Tracker::State {
   bool fitted = false;
   std::vector<HandFitFrame> fit_frames;
 
-  State(const CameraIntrinsics& k, const TrackerConfig& c)
+  State(const CameraIntrinsics& k, const TrackerConfig& c, std::shared_ptr<const DecisionForest> f)
       : intrinsics(k),
         config(c),
+        forest(std::move(f)),
         model(ScaledHandModel(DefaultHandModel(), c.hand_scales.length, c.hand_scales.width,
                               c.hand_scales.sigma)),
         scales(c.hand_scales),
@@ -83,29 +114,72 @@ struct Tracker::State {
       energies.emplace_back(model, intrinsics, factor, config.weights, config.exponent_cutoff,
                             config.energy_options);
     }
+    guided_energies.clear();
+    if (!forest) return;
+    const auto labels =
+        std::make_shared<LabelSimilarityFactor>(config.detection.radius_of_influence_mm);
+    for (int i = 0; i < workers; ++i) {
+      guided_energies.emplace_back(model, intrinsics, labels, config.weights,
+                                   config.exponent_cutoff, config.energy_options);
+    }
+  }
+
+  Energy* Guided(size_t worker) {
+    return guided_energies.empty() ? nullptr : &guided_energies[worker];
   }
 
   void SetImage() {
-    for (Energy& energy : energies) {
-      energy.SetImage(gaussians.gaussians);
-      energy.ResetCounters();
+    for (std::vector<Energy>* set : {&energies, &guided_energies}) {
+      for (Energy& energy : *set) {
+        energy.SetImage(gaussians.gaussians);
+        energy.ResetCounters();
+      }
     }
+  }
+
+  void LabelQuadsWithForest(const cv::Mat& depth, TrackResult* result) {
+    if (!forest) return;
+    const Clock::time_point start = Clock::now();
+    const QuadLabelStats stats =
+        LabelQuads(*forest, depth, gaussians.filtered, &gaussians.gaussians);
+    result->counters.labelled_pixels = stats.pixels_classified;
+    result->counters.hand_quads = stats.hand_quads;
+    result->timings.labelling_ms = MillisecondsSince(start);
   }
 
   void AddCounters(TrackerCounters* counters) const {
-    for (const Energy& energy : energies) {
-      counters->gaussian_pairs += energy.counters().gaussian_pairs;
-      counters->evaluations += energy.counters().evaluations;
+    for (const std::vector<Energy>* set : {&energies, &guided_energies}) {
+      for (const Energy& energy : *set) {
+        counters->gaussian_pairs += energy.counters().gaussian_pairs;
+        counters->evaluations += energy.counters().evaluations;
+      }
     }
   }
 
-  // Optimizes every particle; returns the results in particle order.
+  // Optimizes every particle on its energy; returns the results in particle order,
+  // each with its depth-only energy (a guided particle's is evaluated at its end).
   std::vector<OptimizerResult> OptimizeParticles(const std::vector<Particle>& particles) {
     std::vector<OptimizerResult> results(particles.size());
-    for (Energy& energy : energies) energy.smoothness().SetHistory(previous, before_previous);
+    for (std::vector<Energy>* set : {&energies, &guided_energies}) {
+      for (Energy& energy : *set) energy.smoothness().SetHistory(previous, before_previous);
+    }
     const auto run = [&](size_t worker) {
       for (size_t i = worker; i < particles.size(); i += energies.size()) {
-        results[i] = MaximizeEnergy(energies[worker], particles[i].start, config.optimizer);
+        if (particles[i].energy == ParticleEnergy::kDepthOnly) {
+          results[i] = MaximizeEnergy(energies[worker], particles[i].start, config.optimizer);
+          continue;
+        }
+        const OptimizerResult guided =
+            MaximizeEnergy(*Guided(worker), particles[i].start, config.optimizer);
+        if (config.detection.guided_refine_iterations > 0) {
+          OptimizerConfig refine = config.optimizer;
+          refine.iterations = config.detection.guided_refine_iterations;
+          results[i] = MaximizeEnergy(energies[worker], guided.pose, refine);
+          results[i].iterations += guided.iterations;
+        } else {
+          results[i] = guided;
+          results[i].energy = energies[worker].Evaluate(guided.pose, nullptr);
+        }
       }
     };
     if (energies.size() == 1) {
@@ -124,8 +198,10 @@ struct Tracker::State {
     const std::optional<HandBlob> blob =
         FindNearestBlob(gaussians.filtered, intrinsics, config.initialization.min_blob_pixels);
     if (blob) {
+      Energy* guided = config.detection.guide_initialization ? Guided(0) : nullptr;
       const InitializationResult init =
-          InitializeFromBlob(energies[0], *blob, config.initialization, config.optimizer);
+          InitializeFromBlob(energies[0], guided, *blob, config.initialization, config.optimizer);
+      result->guided_winner = init.guided;
       result->counters.initialization_trials = init.trials;
       result->counters.iterations += init.iterations;
       if (std::isfinite(init.energy) && init.pose.allFinite() &&
@@ -144,8 +220,15 @@ struct Tracker::State {
 
   void TrackParticles(TrackResult* result) {
     const Clock::time_point start = Clock::now();
-    const std::vector<Particle> particles =
+    std::vector<Particle> particles =
         ExtrapolatedParticles(previous, before_previous, config.particles, frames);
+    if (forest) {
+      const int guided = std::min<int>(config.detection.guided_particles, particles.size() - 1);
+      for (int i = static_cast<int>(particles.size()) - guided;
+           i < static_cast<int>(particles.size()); ++i) {
+        particles[i].energy = ParticleEnergy::kDetectionGuided;
+      }
+    }
     const std::vector<OptimizerResult> optimized = OptimizeParticles(particles);
     int winner = -1;
     for (size_t i = 0; i < optimized.size(); ++i) {
@@ -166,6 +249,7 @@ struct Tracker::State {
       result->pose = optimized[winner].pose;
       result->energy = optimized[winner].energy;
       result->winning_particle = winner;
+      result->guided_winner = particles[winner].energy == ParticleEnergy::kDetectionGuided;
       before_previous = previous;
       previous = result->pose;
     } else {
@@ -175,6 +259,7 @@ struct Tracker::State {
       lost = true;
       result->status = TrackingStatus::kLost;
       result->winning_particle = -1;
+      result->guided_winner = false;
     } else {
       result->status = TrackingStatus::kTracking;
     }
@@ -212,10 +297,11 @@ struct Tracker::State {
   }
 };
 
-Tracker::Tracker(const CameraIntrinsics& intrinsics, const TrackerConfig& config) {
+Tracker::Tracker(const CameraIntrinsics& intrinsics, const TrackerConfig& config,
+                 std::shared_ptr<const DecisionForest> forest) {
   CheckIntrinsics(intrinsics);
   ValidateTrackerConfig(config);
-  state_ = std::make_unique<State>(intrinsics, config);
+  state_ = std::make_unique<State>(intrinsics, config, ForestFor(config, std::move(forest)));
 }
 
 Tracker::~Tracker() = default;
@@ -243,9 +329,12 @@ TrackResult Tracker::Track(const cv::Mat& depth, double timestamp_s) {
 
   const Clock::time_point preprocess = Clock::now();
   s.builder.Compute(depth, &s.gaussians);
+  result.timings.preprocess_ms = MillisecondsSince(preprocess);
+  s.LabelQuadsWithForest(depth, &result);
+  const Clock::time_point image = Clock::now();
   s.SetImage();
   result.counters.quads = s.gaussians.stats.leaves;
-  result.timings.preprocess_ms = MillisecondsSince(preprocess);
+  result.timings.preprocess_ms += MillisecondsSince(image);
 
   if (s.gaussians.stats.pixels_used < s.config.initialization.min_blob_pixels) {
     s.lost = true;  // no data: nothing to track

@@ -11,31 +11,67 @@
 namespace handloop::tracker {
 namespace {
 
-enum class KeyType { kReal, kInteger, kBoolean };
+enum class KeyType { kReal, kInteger, kBoolean, kText };
 
 // One key: where its value lives in a config, its type and range.
 struct Key {
-  const char* name;
-  KeyType type;
-  double lower;
-  double upper;
-  const char* meaning;
+  const char* name = nullptr;
+  KeyType type = KeyType::kReal;
+  double lower = 0;
+  double upper = 0;
+  const char* meaning = nullptr;
   std::function<double*(TrackerConfig&)> real;
   std::function<int*(TrackerConfig&)> integer;
   std::function<bool*(TrackerConfig&)> boolean;
   std::function<std::uint64_t*(TrackerConfig&)> seed;
+  // kText: the value as text, and its setter (throws std::invalid_argument with the
+  // problem for a value it refuses).
+  std::function<std::string(const TrackerConfig&)> get_text;
+  std::function<void(TrackerConfig&, const std::string&)> set_text;
+  const char* range_text = nullptr;
 };
+
+Key Base(const char* name, KeyType type, double lower, double upper, const char* meaning) {
+  Key key;
+  key.name = name;
+  key.type = type;
+  key.lower = lower;
+  key.upper = upper;
+  key.meaning = meaning;
+  return key;
+}
 
 Key Real(const char* name, double lower, double upper, const char* meaning,
          std::function<double*(TrackerConfig&)> field) {
-  return {name, KeyType::kReal, lower, upper, meaning, std::move(field), {}, {}, {}};
+  Key key = Base(name, KeyType::kReal, lower, upper, meaning);
+  key.real = std::move(field);
+  return key;
 }
 Key Integer(const char* name, double lower, double upper, const char* meaning,
             std::function<int*(TrackerConfig&)> field) {
-  return {name, KeyType::kInteger, lower, upper, meaning, {}, std::move(field), {}, {}};
+  Key key = Base(name, KeyType::kInteger, lower, upper, meaning);
+  key.integer = std::move(field);
+  return key;
 }
 Key Boolean(const char* name, const char* meaning, std::function<bool*(TrackerConfig&)> field) {
-  return {name, KeyType::kBoolean, 0, 1, meaning, {}, {}, std::move(field), {}};
+  Key key = Base(name, KeyType::kBoolean, 0, 1, meaning);
+  key.boolean = std::move(field);
+  return key;
+}
+Key Text(const char* name, const char* range, const char* meaning,
+         std::function<std::string(const TrackerConfig&)> get,
+         std::function<void(TrackerConfig&, const std::string&)> set) {
+  Key key = Base(name, KeyType::kText, 0, 0, meaning);
+  key.get_text = std::move(get);
+  key.set_text = std::move(set);
+  key.range_text = range;
+  return key;
+}
+
+TrackerMode ParseMode(const std::string& text) {
+  if (text == "depth_only") return TrackerMode::kDepthOnly;
+  if (text == "late_fusion") return TrackerMode::kLateFusion;
+  throw std::invalid_argument("is not depth_only or late_fusion");
 }
 
 constexpr double kHuge = 1e9;
@@ -111,7 +147,7 @@ const std::vector<Key>& Keys() {
                      [](C& c) { return &c.particles.alpha_mean; }));
     k.push_back(Real("particle_alpha_sigma", 0, 10, "spread of the extrapolation factors",
                      [](C& c) { return &c.particles.alpha_sigma; }));
-    Key seed{"seed", KeyType::kInteger, 0, 1.8e19, "particle random seed", {}, {}, {}, {}};
+    Key seed = Base("seed", KeyType::kInteger, 0, 1.8e19, "particle random seed");
     seed.seed = [](C& c) { return &c.particles.seed; };
     k.push_back(seed);
     k.push_back(Integer("min_blob_pixels", 1, 1e7, "pixels of the smallest hand blob",
@@ -143,6 +179,27 @@ const std::vector<Key>& Keys() {
     k.push_back(Boolean("fit_retrack",
                         "re-initialize the fit's last frame with the model found, search around it",
                         [](C& c) { return &c.hand_fit.retrack; }));
+    k.push_back(Text(
+        "mode", "depth_only|late_fusion",
+        "depth_only: every particle on the depth energy; late_fusion: one on the "
+        "detection-guided energy (needs a forest)",
+        [](const C& c) { return std::string(TrackerModeName(c.detection.mode)); },
+        [](C& c, const std::string& v) { c.detection.mode = ParseMode(v); }));
+    k.push_back(Text(
+        "forest", "path", "the decision forest's model file (late_fusion)",
+        [](const C& c) { return c.detection.forest_path; },
+        [](C& c, const std::string& v) { c.detection.forest_path = v; }));
+    k.push_back(Real("radius_of_influence_mm", 1, 10000, "R_i of the label similarity factor",
+                     [](C& c) { return &c.detection.radius_of_influence_mm; }));
+    k.push_back(Integer("guided_particles", 1, 63,
+                        "particles on the detection-guided energy (late_fusion)",
+                        [](C& c) { return &c.detection.guided_particles; }));
+    k.push_back(Integer("guided_refine_iterations", 0, 1000,
+                        "depth-only iterations after a guided particle's own (late_fusion)",
+                        [](C& c) { return &c.detection.guided_refine_iterations; }));
+    k.push_back(Boolean("guide_initialization",
+                        "initialization also tries the detection-guided energy (late_fusion)",
+                        [](C& c) { return &c.detection.guide_initialization; }));
     k.push_back(
         Integer("threads", 1, 64, "threads for the particles", [](C& c) { return &c.threads; }));
     return k;
@@ -169,6 +226,7 @@ std::string Format(double value) {
 
 std::string RangeText(const Key& key) {
   if (key.type == KeyType::kBoolean) return "true|false";
+  if (key.type == KeyType::kText) return key.range_text;
   if (key.seed) return "[0, 2^64)";
   return "[" + Format(key.lower) + ", " + Format(key.upper) + "]";
 }
@@ -207,11 +265,25 @@ void ValidateTrackerConfig(const TrackerConfig& config) {
   if (!(config.hand_fit.min_scale < config.hand_fit.max_scale)) {
     fail("fit_min_scale must be below fit_max_scale");
   }
+  if (config.detection.mode == TrackerMode::kLateFusion &&
+      config.detection.guided_particles >= config.particles.count) {
+    fail("late_fusion keeps at least one depth-only particle: guided_particles (" +
+         std::to_string(config.detection.guided_particles) + ") must be below particles (" +
+         std::to_string(config.particles.count) + ")");
+  }
 }
 
 void SetTrackerKey(TrackerConfig* config, std::string_view name, std::string_view text) {
   const Key& key = FindKey(name);
   const std::string value(text);
+  if (key.type == KeyType::kText) {
+    try {
+      key.set_text(*config, value);
+    } catch (const std::invalid_argument& error) {
+      Refuse(key, "'" + value + "'", error.what());
+    }
+    return;
+  }
   if (key.type == KeyType::kBoolean) {
     if (value == "true" || value == "1") {
       *key.boolean(*config) = true;
@@ -258,6 +330,10 @@ TrackerConfig TrackerConfigFromMap(const std::map<std::string, std::string>& val
   return config;
 }
 
+std::string_view TrackerModeName(TrackerMode mode) {
+  return mode == TrackerMode::kDepthOnly ? "depth_only" : "late_fusion";
+}
+
 std::pair<std::string, std::string> SplitKeyValue(std::string_view text) {
   const size_t equals = text.find('=');
   if (equals == std::string_view::npos || equals == 0) {
@@ -275,6 +351,7 @@ std::map<std::string, std::string> TrackerConfigValues(const TrackerConfig& conf
     if (key.integer) values[key.name] = std::to_string(*key.integer(copy));
     if (key.boolean) values[key.name] = *key.boolean(copy) ? "true" : "false";
     if (key.seed) values[key.name] = std::to_string(*key.seed(copy));
+    if (key.get_text) values[key.name] = key.get_text(copy);
   }
   return values;
 }
@@ -284,6 +361,7 @@ std::string TrackerKeysHelp() {
   for (const Key& key : Keys()) {
     const char* type = key.type == KeyType::kReal      ? "real"
                        : key.type == KeyType::kInteger ? "integer"
+                       : key.type == KeyType::kText    ? "text"
                                                        : "boolean";
     help += std::string("  ") + key.name + " (" + type + " " + RangeText(key) +
             "): " + key.meaning + "\n";

@@ -61,6 +61,33 @@ struct HandFitConfig {
   bool retrack = true;
 };
 
+// Which energies the particles use (paper section 5).
+enum class TrackerMode {
+  kDepthOnly,   // every particle on the depth-only energy (equations 2-6)
+  kLateFusion,  // one particle on the detection-guided energy (section 4.3), the rest
+                // depth-only; the winner by the depth-only energy. Needs a forest.
+};
+
+struct DetectionConfig {
+  TrackerMode mode = TrackerMode::kLateFusion;
+  // The forest's model file (tracker/decision_forest.h); empty: none given here (the
+  // Tracker may be handed a loaded forest instead; the handloop tools fill in the
+  // default forest).
+  std::string forest_path;
+  double radius_of_influence_mm = 200.0;  // R_i of the label factor
+  // Particles on the detection-guided energy, the last ones of the frame's set; at
+  // least one particle stays depth-only.
+  int guided_particles = 1;
+  // A guided particle then runs this many iterations on the depth-only energy (not in
+  // the paper, tracker/README.md "Late fusion"): the label factor's wide depth support
+  // (2 R_i) leaves its pose off the surface in depth, which the depth-only winner
+  // test would always hold against it.
+  int guided_refine_iterations = 0;
+  // Initialization and recovery also try every start orientation on the
+  // detection-guided energy (scored, like the particles, by the depth-only energy).
+  bool guide_initialization = true;
+};
+
 struct TrackerConfig {
   HandScales hand_scales;  // of the default model, before any fit (e.g. a known user)
   DepthGaussiansConfig depth;
@@ -71,6 +98,7 @@ struct TrackerConfig {
   ParticleConfig particles;
   InitializationConfig initialization;
   HandFitConfig hand_fit;
+  DetectionConfig detection;
   int threads = 1;  // particles optimized in parallel; results do not depend on it
 };
 
@@ -88,6 +116,9 @@ TrackerConfig TrackerConfigFromMap(const std::map<std::string, std::string>& val
 
 // Parses "KEY=VALUE"; throws std::invalid_argument without '='.
 std::pair<std::string, std::string> SplitKeyValue(std::string_view text);
+
+// "depth_only" or "late_fusion".
+std::string_view TrackerModeName(TrackerMode mode);
 
 // Every key with its current value in config as text, by key name.
 std::map<std::string, std::string> TrackerConfigValues(const TrackerConfig& config);

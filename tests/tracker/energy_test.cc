@@ -140,6 +140,20 @@ TEST_F(EnergyGradientTest, SimilarityWithExclusivity) {
   CheckTerm(general, "E_sim (exclusivity, n 2.5, cutoff)");
 }
 
+// The detection-guided E_sim (section 4.3): the label factor, the image labelled as
+// the model's own parts, so that most pairs count.
+TEST_F(EnergyGradientTest, SimilarityWithTheLabelFactor) {
+  std::vector<ImageGaussian> labelled = image_;
+  for (size_t i = 0; i < labelled.size(); ++i) labelled[i].label = model_.gaussians[i].label;
+  SimilarityTerm term(intrinsics_, std::make_shared<LabelSimilarityFactor>(),
+                      std::numeric_limits<double>::infinity());
+  term.SetImage(labelled);
+  CheckTerm(term, "E_sim (labels)");
+  SimilarityTerm cut(intrinsics_, std::make_shared<LabelSimilarityFactor>());
+  cut.SetImage(labelled);
+  CheckTerm(cut, "E_sim (labels, cutoff)");
+}
+
 TEST_F(EnergyGradientTest, SimilarityWithSurfaceDepthScale) {
   SimilarityTerm term(intrinsics_, factor_, 12.0, ExclusivityConfig(), 0.8);
   term.SetImage(image_);

@@ -106,14 +106,14 @@ TEST(HandFittingSweep, DISABLED_FixedScales) {
     for (double l : List("L", "1")) {
       for (double w : List("W", "1")) {
         for (double g : List("S", "1")) {
-          TrackerConfig config;
+          TrackerConfig config = DepthOnlyConfig();
           config.hand_scales = {l, w, g};
           std::printf("%s l %.3f w %.3f s %.3f: %.2f mm\n", hand.c_str(), l, w, g,
                       Track(s, config, nullptr, nullptr));
         }
       }
     }
-    TrackerConfig config;
+    TrackerConfig config = DepthOnlyConfig();
     config.hand_fit.enabled = true;
     config.hand_fit.frames = static_cast<int>(Env("FRAMES", config.hand_fit.frames));
     config.hand_fit.pose_iterations =
@@ -145,7 +145,7 @@ TEST(HandFittingSweep, DISABLED_ScoreLines) {
     const Sequence s = Render(shape);
     const HandScales truth = {shape.length_mm / 185.0, shape.palm_width_mm / 85.0,
                               shape.palm_width_mm / 85.0 * shape.finger_thickness};
-    TrackerConfig config;
+    TrackerConfig config = DepthOnlyConfig();
     const int n = static_cast<int>(Env("FRAMES", 5));
     std::vector<HandFitFrame> tracked, true_frames;
     Tracker tracker(CameraIntrinsics(), config);

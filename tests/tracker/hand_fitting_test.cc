@@ -42,7 +42,7 @@ FitOutcome TrackWithAndWithoutFitting(const sim::HandShape& shape) {
   }
   FitOutcome outcome;
   for (const bool fit : {false, true}) {
-    TrackerConfig config;
+    TrackerConfig config = DepthOnlyConfig();
     config.hand_fit.enabled = fit;
     Tracker tracker(CameraIntrinsics(), config);
     double error = 0.0;

@@ -42,6 +42,39 @@ TEST(DepthSimilarityFactorTest, FallsLinearlyToZeroAtTwoSigma) {
   EXPECT_DOUBLE_EQ(derivative, 0.0);
 }
 
+TEST(LabelSimilarityFactorTest, MatchesLabelsAndFallsLinearlyToZeroAtTwiceTheRadius) {
+  const LabelSimilarityFactor factor;  // R_i = 200 mm, the paper's
+  EXPECT_EQ(factor.radius_of_influence_mm(), 200.0);
+  PosedGaussian model{Eigen::Vector3d(0, 0, 400), 10.0, 0, 5};
+  ImageGaussian image{};
+  image.depth = 390.0;
+  image.label = 5;
+  double derivative = 1.0;
+  EXPECT_DOUBLE_EQ(factor.Factor(model, 390.0, image, &derivative), 1.0);
+  EXPECT_DOUBLE_EQ(factor.Factor(model, 590.0, image, &derivative), 0.5);
+  EXPECT_DOUBLE_EQ(derivative, -1.0 / 400.0);
+  EXPECT_DOUBLE_EQ(factor.Factor(model, 190.0, image, &derivative), 0.5);
+  EXPECT_DOUBLE_EQ(derivative, 1.0 / 400.0);
+  EXPECT_DOUBLE_EQ(factor.Factor(model, 790.0, image, &derivative), 0.0);
+  EXPECT_DOUBLE_EQ(derivative, 0.0);
+  image.label = 6;  // another part: nothing, however close
+  EXPECT_DOUBLE_EQ(factor.Factor(model, 390.0, image, &derivative), 0.0);
+  EXPECT_DOUBLE_EQ(derivative, 0.0);
+  image.label = 0;  // not hand
+  EXPECT_DOUBLE_EQ(factor.Factor(model, 390.0, image, &derivative), 0.0);
+  image.label = 5;
+  EXPECT_DOUBLE_EQ(LabelSimilarityFactor(50.0).Factor(model, 440.0, image, &derivative), 0.5);
+}
+
+TEST(LabelSimilarityFactorTest, RefusesARadiusThatIsNotPositiveAndFinite) {
+  EXPECT_THROW(LabelSimilarityFactor(0.0), std::invalid_argument);
+  EXPECT_THROW(LabelSimilarityFactor(-1.0), std::invalid_argument);
+  EXPECT_THROW(LabelSimilarityFactor(std::numeric_limits<double>::quiet_NaN()),
+               std::invalid_argument);
+  EXPECT_THROW(LabelSimilarityFactor(std::numeric_limits<double>::infinity()),
+               std::invalid_argument);
+}
+
 // Pose perturbations of 3-15 mm or degrees: one DOF at a time (i < 100), then all.
 Pose Perturbed(const Pose& pose, int i, bool global_only, std::mt19937_64& random) {
   const auto uniform = [&random] { return (random() >> 11) * (1.0 / 9007199254740992.0); };
@@ -115,29 +148,19 @@ class GenericDepthFactor : public SimilarityFactor {
   DepthSimilarityFactor depth_;
 };
 
-// Issue 6's label factor (0 for different labels, else 1 - |d_p - d_q| / 400 mm),
-// through Factor only or also as a LinearDepthForm.
-class LabelFactor : public SimilarityFactor {
+// The label factor through Factor only (the per-pair virtual path).
+class GenericLabelFactor : public SimilarityFactor {
  public:
-  explicit LabelFactor(bool linear_form) : linear_form_(linear_form) {}
   double Factor(const PosedGaussian& model, double model_depth, const ImageGaussian& image,
                 double* d_factor_d_depth) const override {
-    const double difference = model_depth - image.depth;
-    *d_factor_d_depth = 0.0;
-    if (model.label != image.label || std::abs(difference) >= kSupport) return 0.0;
-    if (difference != 0.0) *d_factor_d_depth = difference > 0.0 ? -1.0 / kSupport : 1.0 / kSupport;
-    return 1.0 - std::abs(difference) / kSupport;
+    return labels_.Factor(model, model_depth, image, d_factor_d_depth);
   }
-  double DepthSupport(const PosedGaussian&) const override { return kSupport; }
-  bool GetLinearDepthForm(const PosedGaussian&, LinearDepthForm* form) const override {
-    form->support = kSupport;
-    form->match_labels = true;
-    return linear_form_;
+  double DepthSupport(const PosedGaussian& model) const override {
+    return labels_.DepthSupport(model);
   }
 
  private:
-  static constexpr double kSupport = 400.0;
-  bool linear_form_;
+  LabelSimilarityFactor labels_;
 };
 
 // The model's spheres at pose rendered as depth (front-most surface per pixel) and cut
@@ -223,7 +246,7 @@ TEST(SimilarityTermTest, LinearDepthFormMatchesPerPairFactorCalls) {
       std::pair<std::shared_ptr<const SimilarityFactor>, std::shared_ptr<const SimilarityFactor>>>
       factors = {
           {std::make_shared<DepthSimilarityFactor>(), std::make_shared<GenericDepthFactor>()},
-          {std::make_shared<LabelFactor>(true), std::make_shared<LabelFactor>(false)}};
+          {std::make_shared<LabelSimilarityFactor>(), std::make_shared<GenericLabelFactor>()}};
   ExclusivityConfig exclusive;
   exclusive.cap_scale = 0.5;
   for (const std::vector<ImageGaussian>& image : {projected, quads}) {

@@ -10,6 +10,7 @@
 #include "sim/mesh_generator.h"
 #include "sim/simulated_camera.h"
 #include "tracker/pose.h"
+#include "tracker/tracker_config.h"
 
 namespace handloop::tracker {
 
@@ -36,6 +37,13 @@ inline Pose TrackerPose(const sim::HandPose& pose) {
   Pose result;
   for (int dof = 0; dof < kNumDofs; ++dof) result[dof] = pose.dofs[dof];
   return result;
+}
+
+// The depth-only tracker's config: tests of the depth-only tracker need no forest.
+inline TrackerConfig DepthOnlyConfig() {
+  TrackerConfig config;
+  config.detection.mode = TrackerMode::kDepthOnly;
+  return config;
 }
 
 inline double MeanFingertipError(const std::array<Eigen::Vector3d, kNumKeypoints>& estimate,

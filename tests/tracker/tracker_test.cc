@@ -46,7 +46,7 @@ TEST(TrackerTest, InitializesFromDepthAlone) {
   for (const auto& [name, roll] : cases) {
     const Sequence sequence =
         Interpolated(NamedPoseScene(name, 30, 380, roll), NamedPoseScene(name, 30, 380, roll), 1);
-    Tracker tracker{CameraIntrinsics()};
+    Tracker tracker(CameraIntrinsics(), DepthOnlyConfig());
     const TrackResult result = tracker.Track(sequence.depth[0], 0.0);
     const double error = MeanFingertipError(result.keypoints, sequence.truth[0]);
     std::cout << name << " roll " << roll << ": " << TrackingStatusName(result.status)
@@ -63,7 +63,7 @@ TEST(TrackerTest, TracksAMotion) {
   sim::SceneState from = NamedPoseScene("open", 40, 420, 0.1);
   sim::SceneState to = NamedPoseScene("tiger_grasp", -10, 360, -0.3);
   const Sequence sequence = Interpolated(from, to, 40);
-  Tracker tracker{CameraIntrinsics()};
+  Tracker tracker(CameraIntrinsics(), DepthOnlyConfig());
   double worst = 0.0, sum = 0.0;
   for (size_t i = 0; i < sequence.depth.size(); ++i) {
     const TrackResult result = tracker.Track(sequence.depth[i], i / 60.0);
@@ -90,7 +90,7 @@ TEST(TrackerTest, AnatomicalEnergyTracksAFistClosingAndOpening) {
                                         NamedPoseScene("open", 30, 400, 0.1), 60, 6);
   double mean_error[2] = {0.0, 0.0};
   for (const bool anatomical : {false, true}) {
-    TrackerConfig config;
+    TrackerConfig config = DepthOnlyConfig();
     if (anatomical) {
       config.weights = AnatomicalEnergy().weights;
       config.energy_options = AnatomicalEnergy().options;
@@ -118,7 +118,7 @@ TEST(TrackerTest, LosesTheHandWithoutDataAndRecoversWhenItReturns) {
   const Sequence sequence = Interpolated(NamedPoseScene("open", 20, 400, 0.2),
                                          NamedPoseScene("relaxed", 30, 390, 0.25), 12);
   const cv::Mat empty_view = cv::Mat::zeros(240, 320, CV_16UC1);
-  Tracker tracker{CameraIntrinsics()};
+  Tracker tracker(CameraIntrinsics(), DepthOnlyConfig());
   std::vector<TrackingStatus> statuses;
   for (int i = 0; i < 12; ++i) {
     // Frames 4-7: the hand is gone (nothing in the working volume).
@@ -143,7 +143,7 @@ TEST(TrackerTest, LowEnergyForLostFramesInARowMeansLost) {
       Interpolated(NamedPoseScene("open", 20, 400), NamedPoseScene("open", 20, 400), 1);
   cv::Mat board = cv::Mat::zeros(240, 320, CV_16UC1);
   board(cv::Rect(100, 60, 120, 120)).setTo(420);
-  TrackerConfig config;
+  TrackerConfig config = DepthOnlyConfig();
   config.initialization.lost_frames = 3;
   Tracker tracker(CameraIntrinsics(), config);
   EXPECT_EQ(tracker.Track(sequence.depth[0], 0.0).status, TrackingStatus::kReinitialized);
@@ -163,7 +163,7 @@ TEST(TrackerTest, IdenticalWithOneAndTwoThreads) {
                                          NamedPoseScene("count_3", 0, 380, -0.2), 10);
   std::vector<TrackResult> results[2];
   for (int threads : {1, 2}) {
-    TrackerConfig config;
+    TrackerConfig config = DepthOnlyConfig();
     config.threads = threads;
     config.particles.count = 3;
     Tracker tracker(CameraIntrinsics(), config);
@@ -190,7 +190,7 @@ TEST(TrackerTest, IdenticalWithOneAndTwoThreads) {
 }
 
 TEST(TrackerTest, RefusesBadFramesAndIntrinsics) {
-  Tracker tracker{CameraIntrinsics()};
+  Tracker tracker(CameraIntrinsics(), DepthOnlyConfig());
   const auto refuses = [&](const cv::Mat& depth, double timestamp, const std::string& words) {
     try {
       tracker.Track(depth, timestamp);

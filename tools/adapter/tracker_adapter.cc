@@ -1,5 +1,9 @@
 #include "tools/adapter/tracker_adapter.h"
 
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+#include <mutex>
 #include <stdexcept>
 
 #include "sim/input_error.h"
@@ -8,22 +12,38 @@ namespace handloop::adapter {
 namespace {
 
 const std::vector<std::string>& Stages() {
-  static const std::vector<std::string> names = {"preprocess", "initialization", "optimization",
-                                                 "hand_fit"};
+  static const std::vector<std::string> names = {"preprocess", "labelling", "initialization",
+                                                 "optimization", "hand_fit"};
   return names;
 }
 
 const std::vector<std::string>& Counters() {
   static const std::vector<std::string> names = {
-      "quads", "gaussian_pairs", "evaluations", "iterations", "particles", "initialization_trials"};
+      "quads",      "hand_quads", "labelled_pixels",       "gaussian_pairs", "evaluations",
+      "iterations", "particles",  "initialization_trials", "guided_winner"};
   return names;
 }
+
+// Loads each forest file once; the trackers share it.
+class ForestCache {
+ public:
+  std::shared_ptr<const tracker::DecisionForest> Get(const std::string& path) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto& forest = forests_[path];
+    if (!forest) forest = tracker::LoadDecisionForest(path);
+    return forest;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::map<std::string, std::shared_ptr<const tracker::DecisionForest>> forests_;
+};
 
 // The keys that differ from the defaults, for the report.
 std::string ConfigDescription(const tracker::TrackerConfig& config) {
   const std::map<std::string, std::string> defaults =
       tracker::TrackerConfigValues(tracker::TrackerConfig());
-  std::string text = "handloop::tracker::Tracker (depth-only)";
+  std::string text = "handloop::tracker::Tracker";
   for (const auto& [key, value] : tracker::TrackerConfigValues(config)) {
     const auto found = defaults.find(key);
     if (found == defaults.end() || found->second != value) text += " " + key + "=" + value;
@@ -73,9 +93,23 @@ tracker::TrackerConfig TrackerConfigForRequest(const sim::TrackerRequest& reques
   return config;
 }
 
+std::string DefaultForestPath() {
+  if (const char* path = std::getenv("HANDLOOP_FOREST"); path != nullptr && *path != '\0') {
+    return path;
+  }
+  const std::string built = HANDLOOP_BUILT_FOREST;
+  for (const std::string& candidate : {built, std::string(HANDLOOP_INSTALLED_FOREST)}) {
+    std::error_code error;
+    if (std::filesystem::is_regular_file(candidate, error)) return candidate;
+  }
+  return built;
+}
+
 TrackerAdapter::TrackerAdapter(const sim::CameraIntrinsics& intrinsics,
-                               const tracker::TrackerConfig& config)
-    : tracker_(TrackerIntrinsics(intrinsics), config), description_(ConfigDescription(config)) {}
+                               const tracker::TrackerConfig& config,
+                               std::shared_ptr<const tracker::DecisionForest> forest)
+    : tracker_(TrackerIntrinsics(intrinsics), config, std::move(forest)),
+      description_(ConfigDescription(config)) {}
 
 sim::TrackerOutput TrackerAdapter::Track(const cv::Mat& depth, double timestamp_s) {
   const tracker::TrackResult result = tracker_.Track(depth, timestamp_s);
@@ -92,14 +126,18 @@ sim::TrackerOutput TrackerAdapter::Track(const cv::Mat& depth, double timestamp_
   output.stage_ms = {{"preprocess", result.timings.preprocess_ms},
                      {"initialization", result.timings.initialization_ms},
                      {"optimization", result.timings.optimization_ms},
-                     {"hand_fit", result.timings.hand_fit_ms}};
+                     {"hand_fit", result.timings.hand_fit_ms},
+                     {"labelling", result.timings.labelling_ms}};
   const tracker::TrackerCounters& counters = result.counters;
   output.counters = {{"quads", counters.quads},
                      {"gaussian_pairs", counters.gaussian_pairs},
                      {"evaluations", counters.evaluations},
                      {"iterations", counters.iterations},
                      {"particles", counters.particles},
-                     {"initialization_trials", counters.initialization_trials}};
+                     {"initialization_trials", counters.initialization_trials},
+                     {"hand_quads", counters.hand_quads},
+                     {"labelled_pixels", counters.labelled_pixels},
+                     {"guided_winner", result.guided_winner ? 1 : 0}};
   return output;
 }
 
@@ -108,10 +146,25 @@ std::vector<std::string> TrackerAdapter::CounterNames() const { return Counters(
 std::string TrackerAdapter::Description() const { return description_; }
 
 sim::TrackerFactory RealTrackerFactory() {
-  return [](const sim::TrackerRequest& request) -> std::unique_ptr<sim::TrackerUnderTest> {
+  auto forests = std::make_shared<ForestCache>();
+  return [forests](const sim::TrackerRequest& request) -> std::unique_ptr<sim::TrackerUnderTest> {
     const tracker::TrackerConfig config = TrackerConfigForRequest(request);
     try {
-      return std::make_unique<TrackerAdapter>(request.intrinsics, config);
+      std::shared_ptr<const tracker::DecisionForest> forest;
+      if (config.detection.mode == tracker::TrackerMode::kLateFusion) {
+        const std::string path = config.detection.forest_path.empty()
+                                     ? DefaultForestPath()
+                                     : config.detection.forest_path;
+        try {
+          forest = forests->Get(path);
+        } catch (const std::invalid_argument& error) {
+          throw std::invalid_argument(
+              std::string(error.what()) +
+              " (late_fusion needs a forest: bash ci/forest.sh trains the default one, or set "
+              "--tracker forest=PATH, or --tracker mode=depth_only)");
+        }
+      }
+      return std::make_unique<TrackerAdapter>(request.intrinsics, config, std::move(forest));
     } catch (const std::invalid_argument& error) {
       throw sim::InputError(request.scenario_file + ": tracker: " + error.what());
     }

@@ -39,6 +39,7 @@ const std::vector<cv::Mat>& CycleFrames() {
 void TrackDepthOnly(benchmark::State& state, int particles, bool anatomical, int min_quad_size) {
   const std::vector<cv::Mat>& frames = CycleFrames();
   tracker::TrackerConfig config;
+  config.detection.mode = tracker::TrackerMode::kDepthOnly;
   config.particles.count = particles;
   config.optimizer.iterations = 10;
   config.threads = 1;

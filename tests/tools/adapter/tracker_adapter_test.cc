@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include "sim/harness_evaluation.h"
 #include "sim/input_error.h"
@@ -68,6 +69,35 @@ TEST(TrackerAdapterTest, RealTrackerRunsAShortScenarioEndToEnd) {
   EXPECT_GT(result.metrics.values.at("counters_total.initialization_trials"), 0);
   EXPECT_TRUE(result.passed);
   EXPECT_THAT(result.run.tracker_description, HasSubstr("lost_frames=4"));
+  // Late fusion by default: the forest (HANDLOOP_FOREST, the tests' own) labelled the
+  // quads of every frame.
+  for (const sim::FrameRecord& record : result.run.frames) {
+    EXPECT_GT(record.output.counters.at("labelled_pixels"), 0);
+    EXPECT_GT(record.output.counters.at("hand_quads"), 0);
+  }
+}
+
+TEST(TrackerAdapterTest, LateFusionWithoutAForestIsRefusedNamingIt) {
+  const sim::Scenario scenario = sim::ParseScenario(
+      ShortScenario("  particles: 2\n  forest: /nonexistent/x.forest\n"), "dir/short.yaml");
+  const std::string message = MessageOf([&] { RunLoop(scenario); });
+  EXPECT_THAT(message, HasSubstr("dir/short.yaml: tracker: decision forest /nonexistent/x.forest"));
+  EXPECT_THAT(message, HasSubstr("mode=depth_only"));
+  // Depth-only needs none.
+  const sim::Scenario depth_only = sim::ParseScenario(
+      ShortScenario("  mode: depth_only\n  forest: /nonexistent/x.forest\n"), "short.yaml");
+  const sim::ScenarioResult result = RunLoop(depth_only);
+  EXPECT_EQ(result.run.frames[0].output.counters.at("labelled_pixels"), 0);
+}
+
+TEST(TrackerAdapterTest, TheDefaultForestIsTheEnvironmentsWhenSet) {
+  const char* saved = std::getenv("HANDLOOP_FOREST");
+  const std::string restore = saved != nullptr ? saved : "";
+  setenv("HANDLOOP_FOREST", "/some/where.forest", 1);
+  EXPECT_EQ(DefaultForestPath(), "/some/where.forest");
+  unsetenv("HANDLOOP_FOREST");
+  EXPECT_THAT(DefaultForestPath(), HasSubstr("default.forest"));
+  if (saved != nullptr) setenv("HANDLOOP_FOREST", restore.c_str(), 1);
 }
 
 TEST(TrackerAdapterTest, OutputHashIsTheSameAcrossRunsAndThreadCounts) {

@@ -53,13 +53,13 @@ TEST_F(RunCommandTest, WritesTheReportAndExitsZeroWhenAsExpected) {
   const std::string scenario = Write("  - {metric: tip_error_mm_mean, max: 1000}\n");
   // One KEY=VALUE per --tracker: the positional scenario may follow it.
   const testing::CliResult result =
-      RunHandloop("run --tracker particles=1 " + scenario + " --report " + dir_ + "/out");
+      RunHandloop("run --tracker particles=3 " + scenario + " --report " + dir_ + "/out");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("scenario cli_short: passed"));
   const nlohmann::json report = nlohmann::json::parse(ReadText(dir_ + "/out/report.json"));
   EXPECT_EQ(report["schema_version"], 1);
   EXPECT_EQ(report["mode"], "deterministic");
-  EXPECT_EQ(report["tracker_overrides"][0], "particles=1");
+  EXPECT_EQ(report["tracker_overrides"][0], "particles=3");
   for (const char* key : {"git_commit", "compiler", "flags"}) {
     EXPECT_TRUE(report["build"][key].is_string()) << key;
   }

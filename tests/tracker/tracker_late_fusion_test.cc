@@ -1,0 +1,148 @@
+// The Tracker's late fusion (paper section 5) on simulated depth: the forest labels
+// the quads, the last particle runs on the detection-guided energy and the winner is
+// chosen by the depth-only energy; bitwise the same with 1 and 2 threads; a forest is
+// required and checked.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <vector>
+
+#include "tests/tracker/simulated_frames.h"
+#include "tests/tracker/small_forest.h"
+#include "tracker/tracker.h"
+
+namespace handloop::tracker {
+namespace {
+
+using ::testing::HasSubstr;
+
+struct Sequence {
+  std::vector<cv::Mat> depth;
+  std::vector<std::array<Eigen::Vector3d, sim::kNumKeypoints>> truth;
+};
+
+// From `from` to `to` (each DOF linearly) in `frames` frames at 60 fps, senz3d.
+Sequence Interpolated(const sim::SceneState& from, const sim::SceneState& to, int frames) {
+  sim::SimulatedCamera camera(DefaultRig(), sim::CameraIntrinsics(),
+                              sim::LoadSensorProfile("senz3d").parameters, 5);
+  Sequence sequence;
+  for (int i = 0; i < frames; ++i) {
+    const double t = static_cast<double>(i) / (frames - 1);
+    sim::SceneState scene = from;
+    for (int dof = 0; dof < kNumDofs; ++dof) {
+      scene.hand_pose.dofs[dof] = (1 - t) * from.hand_pose.dofs[dof] + t * to.hand_pose.dofs[dof];
+    }
+    sim::CapturedFrame frame;
+    camera.Capture(scene, i, i / 60.0, &frame);
+    sequence.depth.push_back(frame.sensor.depth.clone());
+    sequence.truth.push_back(frame.truth.keypoints_camera);
+  }
+  return sequence;
+}
+
+const Sequence& Motion() {
+  static const Sequence sequence = Interpolated(NamedPoseScene("open", 40, 420, 0.1),
+                                                NamedPoseScene("count_3", 0, 380, -0.4), 24);
+  return sequence;
+}
+
+TrackerConfig LateFusion(int particles, int threads) {
+  TrackerConfig config;  // late fusion is the default
+  config.particles.count = particles;
+  config.threads = threads;
+  return config;
+}
+
+TEST(TrackerLateFusionTest, LabelsTheQuadsAndRunsTheLastParticleOnTheGuidedEnergy) {
+  Tracker tracker(CameraIntrinsics(), LateFusion(2, 1), SmallTestForest());
+  int guided_wins = 0;
+  double error_sum = 0.0;
+  for (size_t i = 0; i < Motion().depth.size(); ++i) {
+    const TrackResult result = tracker.Track(Motion().depth[i], i / 60.0);
+    ASSERT_NE(result.status, TrackingStatus::kLost) << i;
+    // Every pixel the quadtree used was classified, and most quads are hand parts.
+    EXPECT_GT(result.counters.labelled_pixels, 1000) << i;
+    EXPECT_GT(result.counters.hand_quads, result.counters.quads / 2) << i;
+    if (i > 0) {
+      EXPECT_EQ(result.counters.particles, 2);
+      // Particle 1, the last, is the guided one.
+      EXPECT_EQ(result.guided_winner, result.winning_particle == 1) << i;
+    }
+    guided_wins += result.guided_winner;
+    error_sum += MeanFingertipError(result.keypoints, Motion().truth[i]);
+  }
+  const double mean_error = error_sum / Motion().depth.size();
+  std::cout << "late fusion: guided particle won " << guided_wins << " of " << Motion().depth.size()
+            << " frames, tip error mean " << mean_error << " mm\n";
+  EXPECT_LT(mean_error, 20.0);
+}
+
+TEST(TrackerLateFusionTest, IdenticalWithOneAndTwoThreads) {
+  std::vector<TrackResult> results[2];
+  for (int threads : {1, 2}) {
+    Tracker tracker(CameraIntrinsics(), LateFusion(3, threads), SmallTestForest());
+    for (size_t i = 0; i < 12; ++i) {
+      results[threads - 1].push_back(tracker.Track(Motion().depth[i], i / 60.0));
+    }
+  }
+  for (size_t i = 0; i < results[0].size(); ++i) {
+    const TrackResult& a = results[0][i];
+    const TrackResult& b = results[1][i];
+    EXPECT_EQ(a.status, b.status);
+    for (int dof = 0; dof < kNumDofs; ++dof) EXPECT_EQ(a.pose[dof], b.pose[dof]) << i << " " << dof;
+    EXPECT_EQ(a.energy, b.energy);
+    EXPECT_EQ(a.winning_particle, b.winning_particle);
+    EXPECT_EQ(a.guided_winner, b.guided_winner);
+    EXPECT_EQ(a.counters.labelled_pixels, b.counters.labelled_pixels);
+    EXPECT_EQ(a.counters.gaussian_pairs, b.counters.gaussian_pairs);
+    EXPECT_EQ(a.counters.evaluations, b.counters.evaluations);
+  }
+}
+
+TEST(TrackerLateFusionTest, DepthOnlyNeitherNeedsNorUsesAForest) {
+  Tracker with(CameraIntrinsics(), DepthOnlyConfig(), SmallTestForest());
+  Tracker without(CameraIntrinsics(), DepthOnlyConfig());
+  for (size_t i = 0; i < 4; ++i) {
+    const TrackResult a = with.Track(Motion().depth[i], i / 60.0);
+    const TrackResult b = without.Track(Motion().depth[i], i / 60.0);
+    EXPECT_EQ(a.pose, b.pose);
+    EXPECT_EQ(a.counters.labelled_pixels, 0);
+    EXPECT_FALSE(a.guided_winner);
+  }
+}
+
+std::string MessageOf(const TrackerConfig& config) {
+  try {
+    Tracker tracker(CameraIntrinsics(), config);
+  } catch (const std::invalid_argument& error) {
+    return error.what();
+  }
+  return "(accepted)";
+}
+
+TEST(TrackerLateFusionTest, NeedsAForestThatLoads) {
+  TrackerConfig config;
+  EXPECT_THAT(MessageOf(config), HasSubstr("late_fusion needs a decision forest"));
+  config.detection.forest_path = "/nonexistent/dir/model.forest";
+  EXPECT_THAT(MessageOf(config), HasSubstr("/nonexistent/dir/model.forest: cannot be read"));
+
+  const std::string path = ::testing::TempDir() + "late_fusion_test.forest";
+  std::string bytes = SmallTestForest()->Serialize();
+  { std::ofstream(path, std::ios::binary) << bytes.substr(0, bytes.size() / 2); }
+  config.detection.forest_path = path;
+  EXPECT_THAT(MessageOf(config), HasSubstr(path + ": "));
+  { std::ofstream(path, std::ios::binary) << bytes; }
+  EXPECT_EQ(MessageOf(config), "(accepted)");
+  EXPECT_EQ(LoadDecisionForest(path)->Serialize(), bytes);
+  std::remove(path.c_str());
+
+  // One particle leaves none for the depth-only energy.
+  config.particles.count = 1;
+  EXPECT_THAT(MessageOf(config), HasSubstr("guided_particles"));
+}
+
+}  // namespace
+}  // namespace handloop::tracker
