@@ -47,6 +47,7 @@ add_executable(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/track_command_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/dataset_command_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/forest_commands_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/ablation_command_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/staged_directory_test.cc
   ${PROJECT_SOURCE_DIR}/tools/cli/staged_directory.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/meshes/committed_meshes_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_hands.cc)

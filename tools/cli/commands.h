@@ -34,6 +34,7 @@ Command AddDatasetCommand(CLI::App& parent);
 Command AddTrainForestCommand(CLI::App& parent);
 Command AddMergeForestCommand(CLI::App& parent);
 Command AddEvalForestCommand(CLI::App& parent);
+Command AddAblationCommand(CLI::App& parent);
 
 // The tracker's KEY=VALUE settings as a help footer (run, suite, track).
 void AddTrackerKeysFooter(CLI::App* app);

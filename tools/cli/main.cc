@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
       AddMeshCommand(app),        AddRenderCommand(app),      AddDemoCommand(app),
       AddRunCommand(app),         AddSuiteCommand(app),       AddMergeCommand(app),
       AddCompareCommand(app),     AddTrackCommand(app),       AddDatasetCommand(app),
-      AddTrainForestCommand(app), AddMergeForestCommand(app), AddEvalForestCommand(app)};
+      AddTrainForestCommand(app), AddMergeForestCommand(app), AddEvalForestCommand(app),
+      AddAblationCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {
