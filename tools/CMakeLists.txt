@@ -28,5 +28,6 @@ if(HANDLOOP_BUILD_BENCHMARKS)
   add_executable(handloop_bench ${bench_sources})
   target_link_libraries(handloop_bench PRIVATE handloop_sim handloop_tracker benchmark::benchmark)
   target_include_directories(handloop_bench PRIVATE ${PROJECT_SOURCE_DIR})
-  target_compile_definitions(handloop_bench PRIVATE HANDLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_compile_definitions(handloop_bench PRIVATE HANDLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    HANDLOOP_BUILT_FOREST="${PROJECT_BINARY_DIR}/models/default.forest")
 endif()

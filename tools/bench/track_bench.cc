@@ -1,4 +1,4 @@
-// The whole tracker per frame (Tracker::Track), depth-only, one thread.
+// The whole tracker per frame (Tracker::Track), one thread.
 //
 // Stable names:
 //   BM_TrackDepthOnly/1particle, /2particles: 10 optimizer iterations per particle
@@ -10,7 +10,14 @@
 //     and `optimize_us` (the tracker's own stage timings, per frame).
 //   .../anatomical: the same with the AnatomicalEnergy() settings.
 //   .../min_quad2: the same with min_quad_size 2 (no single-pixel quads).
+//   BM_TrackLateFusion/2particles, /3particles: late fusion (the last particle on the
+//     detection-guided energy), the forest's labels included (counter `label_us`), with
+//     the default forest ($HANDLOOP_FOREST, else the one ci/forest.sh trains into the
+//     build tree); skipped with a message when there is none.
 #include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <filesystem>
 
 #include "sim/simulated_camera.h"
 #include "tools/bench/bench_scenes.h"
@@ -36,10 +43,27 @@ const std::vector<cv::Mat>& CycleFrames() {
   return frames;
 }
 
-void TrackDepthOnly(benchmark::State& state, int particles, bool anatomical, int min_quad_size) {
+std::shared_ptr<const tracker::DecisionForest> DefaultForest() {
+  const char* path = std::getenv("HANDLOOP_FOREST");
+  const std::string file = path != nullptr && *path != '\0' ? path : HANDLOOP_BUILT_FOREST;
+  if (!std::filesystem::is_regular_file(file)) return nullptr;
+  return tracker::LoadDecisionForest(file);
+}
+
+void Track(benchmark::State& state, int particles, bool anatomical, int min_quad_size,
+           bool late_fusion) {
   const std::vector<cv::Mat>& frames = CycleFrames();
   tracker::TrackerConfig config;
-  config.detection.mode = tracker::TrackerMode::kDepthOnly;
+  std::shared_ptr<const tracker::DecisionForest> forest;
+  if (late_fusion) {
+    forest = DefaultForest();
+    if (!forest) {
+      state.SkipWithError("no forest: set HANDLOOP_FOREST or run ci/forest.sh");
+      return;
+    }
+  } else {
+    config.detection.mode = tracker::TrackerMode::kDepthOnly;
+  }
   config.particles.count = particles;
   config.optimizer.iterations = 10;
   config.threads = 1;
@@ -48,11 +72,11 @@ void TrackDepthOnly(benchmark::State& state, int particles, bool anatomical, int
     config.energy_options = tracker::AnatomicalEnergy().options;
   }
   config.depth.min_quad_size = min_quad_size;
-  tracker::Tracker tracker(tracker::CameraIntrinsics(), config);
+  tracker::Tracker tracker(tracker::CameraIntrinsics(), config, forest);
   tracker.Track(frames[0], 0.0);
   size_t frame = 1;
   std::int64_t pairs = 0, quads = 0, lost = 0, tracked = 0;
-  double preprocess_ms = 0.0, optimization_ms = 0.0;
+  double preprocess_ms = 0.0, optimization_ms = 0.0, labelling_ms = 0.0;
   for (auto _ : state) {
     const tracker::TrackResult result = tracker.Track(frames[frame], frame / 60.0);
     benchmark::DoNotOptimize(result.pose.data());
@@ -61,6 +85,7 @@ void TrackDepthOnly(benchmark::State& state, int particles, bool anatomical, int
     lost += result.status == tracker::TrackingStatus::kLost;
     preprocess_ms += result.timings.preprocess_ms;
     optimization_ms += result.timings.optimization_ms;
+    labelling_ms += result.timings.labelling_ms;
     ++tracked;
     frame = (frame + 1) % frames.size();
   }
@@ -70,12 +95,14 @@ void TrackDepthOnly(benchmark::State& state, int particles, bool anatomical, int
   state.counters["quads"] = static_cast<double>(quads) / static_cast<double>(tracked);
   state.counters["preprocess_us"] = 1e3 * preprocess_ms / static_cast<double>(tracked);
   state.counters["optimize_us"] = 1e3 * optimization_ms / static_cast<double>(tracked);
+  if (late_fusion) state.counters["label_us"] = 1e3 * labelling_ms / static_cast<double>(tracked);
   state.counters["lost"] = static_cast<double>(lost) / static_cast<double>(tracked);
 }
 
 const bool kRegistered = [] {
-  const auto add = [](const char* name, int particles, bool anatomical, int min_quad_size) {
-    benchmark::RegisterBenchmark(name, TrackDepthOnly, particles, anatomical, min_quad_size)
+  const auto add = [](const char* name, int particles, bool anatomical, int min_quad_size,
+                      bool late_fusion = false) {
+    benchmark::RegisterBenchmark(name, Track, particles, anatomical, min_quad_size, late_fusion)
         ->Unit(benchmark::kMicrosecond);
   };
   add("BM_TrackDepthOnly/1particle", 1, false, 1);
@@ -84,6 +111,8 @@ const bool kRegistered = [] {
   add("BM_TrackDepthOnly/2particles/anatomical", 2, true, 1);
   add("BM_TrackDepthOnly/1particle/min_quad2", 1, false, 2);
   add("BM_TrackDepthOnly/2particles/min_quad2", 2, false, 2);
+  add("BM_TrackLateFusion/2particles", 2, false, 1, true);
+  add("BM_TrackLateFusion/3particles", 3, false, 1, true);
   return true;
 }();
 
