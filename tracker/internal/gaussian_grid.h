@@ -68,31 +68,35 @@ class GaussianGrid {
   // by row; reach may be infinite), in a fixed order.
   template <typename Visit>
   void ForEachSpan(const Level& level, double u, double v, double reach, Visit&& visit) const {
-    const double top = (v - reach - level.y0) * level.inv_cell;
-    const double bottom = (v + reach - level.y0) * level.inv_cell;
-    double left = (u - reach - level.x0) * level.inv_cell;
-    double right = (u + reach - level.x0) * level.inv_cell;
-    if (!(bottom >= 0.0) || !(top < level.rows) || !(right >= 0.0) || !(left < level.cols)) {
-      return;
-    }
+    // The level's fields in locals: visit's stores could alias them.
+    const double x0 = level.x0, y0 = level.y0, cell = level.cell, inv_cell = level.inv_cell;
+    const int cols = level.cols, rows = level.rows;
+    const double top = (v - reach - y0) * inv_cell;
+    const double bottom = (v + reach - y0) * inv_cell;
+    double left = (u - reach - x0) * inv_cell;
+    double right = (u + reach - x0) * inv_cell;
+    if (!(bottom >= 0.0) || !(top < rows) || !(right >= 0.0) || !(left < cols)) return;
     const int row_first = top > 0.0 ? static_cast<int>(top) : 0;
-    const int row_last = bottom < level.rows - 1 ? static_cast<int>(bottom) : level.rows - 1;
+    const int row_last = bottom < rows - 1 ? static_cast<int>(bottom) : rows - 1;
+    const double last_col = cols - 1;
+    const int* const cell_start = level.cell_start.data();
     // Narrowing each row to the disc pays off only when it spans several cells.
-    const bool disc = reach > 2.0 * level.cell;
+    const bool disc = reach > 2.0 * cell;
     for (int row = row_first; row <= row_last; ++row) {
       if (disc) {
         // The disc's half-width over this row's band of y.
-        const double band_top = level.y0 + row * level.cell;
-        const double dy = std::max({0.0, band_top - v, v - (band_top + level.cell)});
+        const double band_top = y0 + row * cell;
+        const double dy = std::max({0.0, band_top - v, v - (band_top + cell)});
         const double half = std::sqrt(std::max(0.0, reach * reach - dy * dy));
-        left = (u - half - level.x0) * level.inv_cell;
-        right = (u + half - level.x0) * level.inv_cell;
-        if (!(right >= 0.0) || !(left < level.cols)) continue;
+        left = (u - half - x0) * inv_cell;
+        right = (u + half - x0) * inv_cell;
+        if (!(right >= 0.0) || !(left < cols)) continue;
       }
       const int col_first = left > 0.0 ? static_cast<int>(left) : 0;
-      const int col_last = right < level.cols - 1 ? static_cast<int>(right) : level.cols - 1;
-      const int* cells = level.cell_start.data() + row * level.cols;
-      if (cells[col_first] < cells[col_last + 1]) visit(cells[col_first], cells[col_last + 1]);
+      const int col_last = right < last_col ? static_cast<int>(right) : cols - 1;
+      const int* cells = cell_start + row * cols;
+      const int begin = cells[col_first], end = cells[col_last + 1];
+      if (begin < end) visit(begin, end);
     }
   }
 

@@ -24,10 +24,10 @@ constexpr double kTableEntriesPerCandidate = 2.0;
 
 inline void Store(double* p, Vec2 v) { std::memcpy(p, &v, sizeof(v)); }
 
-// Stores span number *count, growing the buffer on the rare call that needs it.
-inline void AddSpan(Workspace* w, size_t* count, const Span& span) {
-  if (*count == w->spans.size()) w->spans.resize(2 * *count + 64);
-  w->spans[(*count)++] = span;
+// Grows v to at least n entries, on the rare call that needs it.
+template <typename T>
+inline void Reserve(std::vector<T>* v, size_t n) {
+  if (v->size() < n) v->resize(2 * n + 64);
 }
 
 // One model Gaussian's constants for the vectorized loops.
@@ -74,13 +74,18 @@ double* SpanExponents(const GaussianGrid& grid, const Span& span, const LinearMo
                       Vec2 level_inv, double* exps) {
   // -0.5 (du^2 + dv^2) / s rounds as its negation: halving and negation are exact.
   const Vec2 minus_half_inv = -0.5 * level_inv;
-  for (int i = span.begin; i < span.end; i += 2, exps += 2) {
-    const Vec2 du = m.u - Load(grid.x() + i), dv = m.v - Load(grid.y() + i);
+  // In locals: the stores to exps could alias them.
+  const double* const x = grid.x();
+  const double* const y = grid.y();
+  const double* const sqs = grid.sigma_squared();
+  const int end = span.end;
+  for (int i = span.begin; i < end; i += 2, exps += 2) {
+    const Vec2 du = m.u - Load(x + i), dv = m.v - Load(y + i);
     Vec2 minus_exponent;
     if constexpr (kUniform) {
       minus_exponent = (du * du + dv * dv) * minus_half_inv;
     } else {
-      const Vec2 inv = 1.0 / (m.sp + Load(grid.sigma_squared() + i));
+      const Vec2 inv = 1.0 / (m.sp + Load(sqs + i));
       minus_exponent = -(0.5 * (du * du + dv * dv) * inv);
     }
     Store(exps, Max(minus_exponent, Broadcast(-kMaxExponent)));
@@ -196,8 +201,13 @@ inline void UniformPairStep(const GaussianGrid& grid, int i, const LinearModel& 
     const int j = kLast ? i : i + 1;  // a lane past the span reads item i again
     const int* column = grid.column();
     const int* row = grid.row();
-    const Vec2 ex{t.columns[column[i] - t.first_column], t.columns[column[j] - t.first_column]};
-    const Vec2 ey{t.rows[row[i] - t.first_row], t.rows[row[j] - t.first_row]};
+    // Offsets from the tables' first entries are >= 0: unsigned, they index without a
+    // sign extension.
+    const auto at = [](const double* table, int index, int first) {
+      return table[static_cast<unsigned>(index - first)];
+    };
+    const Vec2 ex{at(t.columns, column[i], t.first_column), at(t.columns, column[j], t.first_column)};
+    const Vec2 ey{at(t.rows, row[i], t.first_row), at(t.rows, row[j], t.first_row)};
     overlap = ex * ey;
   } else {
     overlap = Load(exps);
@@ -362,10 +372,13 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
     q.scale = 2.0 * M_PI * p.sp * sq * q.inv;
     const double reach = std::sqrt(2.0 * (p.sp + sq) * cutoff) * kReachSlack;
     const Vec2 inv = Broadcast(q.inv);
+    // Room for the level at once, so the span loop needs no checks: a span per cell row
+    // at most, and its items' lanes plus one.
+    Reserve(&w->spans, spans + level.rows);
+    Reserve(&w->exps, at->exp_begin + lanes + (level.end - level.begin) + level.rows);
+    Span* const span_data = w->spans.data();
     const auto exponents = [&](const Span& span) {
       const size_t span_lanes = static_cast<size_t>(span.end - span.begin + 1) & ~size_t{1};
-      const size_t needed = at->exp_begin + lanes + span_lanes;
-      if (w->exps.size() < needed) w->exps.resize(2 * needed + 64);
       double* const exps = w->exps.data() + at->exp_begin + lanes;
       if (level.uniform) {
         SpanExponents<true>(grid, span, m, inv, exps);
@@ -381,7 +394,7 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
       if (l + 1 == level_end) begin = std::max(begin, first_item);
       if (begin >= end) return;
       const Span span{begin, end, static_cast<int>(l)};
-      AddSpan(w, &spans, span);
+      span_data[spans++] = span;
       candidates += static_cast<size_t>(end - begin);
       // The exponents at once, while the span is at hand.
       if (!lattice) exponents(span);
@@ -426,9 +439,9 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
   at->span_end = spans;
   at->exp_end = at->exp_begin + lanes;
   at->table_end = table;
-  for (size_t k = at->exp_begin; k < at->exp_end; k += 2) {
-    Store(w->exps.data() + k, ExpNonPositive(Load(w->exps.data() + k)));
-  }
+  double* const exps = w->exps.data();
+  const size_t exp_end = at->exp_end;
+  for (size_t k = at->exp_begin; k < exp_end; k += 2) Store(exps + k, ExpNonPositive(Load(exps + k)));
 }
 
 PairSums SumLinear(const GaussianGrid& grid, double cutoff, const Projected& p,
