@@ -394,10 +394,21 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
       if (l + 1 == level_end) begin = std::max(begin, first_item);
       if (begin >= end) return;
       const Span span{begin, end, static_cast<int>(l)};
-      span_data[spans++] = span;
       candidates += static_cast<size_t>(end - begin);
       // The exponents at once, while the span is at hand.
       if (!lattice) exponents(span);
+      // A span that starts where the last one, of even length, ends joins it: its items
+      // keep their lanes (parity from the span's start) and their order in each lane's
+      // sums, so the sums stay the same, with less per-span work. (Rows meet so where
+      // the cells between them are empty.)
+      if (spans > first_span) {
+        Span& last = span_data[spans - 1];
+        if (last.end == begin && ((last.end - last.begin) & 1) == 0) {
+          last.end = end;
+          return;
+        }
+      }
+      span_data[spans++] = span;
     });
     // Tables where their entries (about 2 reach / step per axis) cost less than the
     // candidates' exps.
