@@ -19,8 +19,10 @@ constexpr double kMaxExponent = 700.0;
 constexpr double kReachSlack = 1.0 + 1e-9;
 
 // A lattice level takes tables when their entries are at most this many per
-// candidate pair (an entry costs about a fifth of a candidate's exp).
-constexpr double kTableEntriesPerCandidate = 2.0;
+// candidate pair: an entry costs a few instructions, a candidate's exp and exponent
+// about 25 more than its table lookups. By instruction counts on BM_TrackDepthOnly 5
+// is best (2: 5% more per frame, tables always: 3% more).
+constexpr double kTableEntriesPerCandidate = 5.0;
 
 inline void Store(double* p, Vec2 v) { std::memcpy(p, &v, sizeof(v)); }
 
@@ -206,7 +208,8 @@ inline void UniformPairStep(const GaussianGrid& grid, int i, const LinearModel& 
     const auto at = [](const double* table, int index, int first) {
       return table[static_cast<unsigned>(index - first)];
     };
-    const Vec2 ex{at(t.columns, column[i], t.first_column), at(t.columns, column[j], t.first_column)};
+    const Vec2 ex{at(t.columns, column[i], t.first_column),
+                  at(t.columns, column[j], t.first_column)};
     const Vec2 ey{at(t.rows, row[i], t.first_row), at(t.rows, row[j], t.first_row)};
     overlap = ex * ey;
   } else {
@@ -452,7 +455,8 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
   at->table_end = table;
   double* const exps = w->exps.data();
   const size_t exp_end = at->exp_end;
-  for (size_t k = at->exp_begin; k < exp_end; k += 2) Store(exps + k, ExpNonPositive(Load(exps + k)));
+  for (size_t k = at->exp_begin; k < exp_end; k += 2)
+    Store(exps + k, ExpNonPositive(Load(exps + k)));
 }
 
 PairSums SumLinear(const GaussianGrid& grid, double cutoff, const Projected& p,
