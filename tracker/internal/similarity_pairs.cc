@@ -18,10 +18,8 @@ constexpr double kMaxExponent = 700.0;
 // Slack on the reach so rounding never culls a pair the exponent test keeps.
 constexpr double kReachSlack = 1.0 + 1e-9;
 
-// A lattice level takes tables when their entries are at most this many per
-// candidate pair: an entry costs a few instructions, a candidate's exp and exponent
-// about 25 more than its table lookups. By instruction counts on BM_TrackDepthOnly 5
-// is best (2: 5% more per frame, tables always: 3% more).
+// A lattice level takes tables when their entries are at most this many per candidate
+// pair: by instruction counts on BM_TrackDepthOnly 5 is best (2: 5% more, always: 3%).
 constexpr double kTableEntriesPerCandidate = 5.0;
 
 inline void Store(double* p, Vec2 v) { std::memcpy(p, &v, sizeof(v)); }
@@ -400,10 +398,8 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
       candidates += static_cast<size_t>(end - begin);
       // The exponents at once, while the span is at hand.
       if (!lattice) exponents(span);
-      // A span that starts where the last one, of even length, ends joins it: its items
-      // keep their lanes (parity from the span's start) and their order in each lane's
-      // sums, so the sums stay the same, with less per-span work. (Rows meet so where
-      // the cells between them are empty.)
+      // A span starting where the last one, of even length, ends joins it: its items keep
+      // their lanes and order in each lane's sums (rows meet where cells between are empty).
       if (spans > first_span) {
         Span& last = span_data[spans - 1];
         if (last.end == begin && ((last.end - last.begin) & 1) == 0) {
