@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <mutex>
 
 #include "sim/hand_pose.h"
 #include "sim/input_error.h"
@@ -198,23 +199,32 @@ struct DatasetGenerator::Worker::Cameras {
   CapturedFrame captured;
 };
 
+struct DatasetGenerator::RigSlot {
+  std::once_flag built;
+  std::unique_ptr<const HandRig> rig;
+};
+
 DatasetGenerator::DatasetGenerator(DatasetConfig config) : config_(std::move(config)) {
   if (config_.shapes.empty() || config_.sides.empty()) {
     throw InputError("dataset config: needs at least one shape and one side");
   }
   config_.sensor.parameters.frame_drop_probability = 0.0;  // every item has depth
   rigs_.resize(2 * config_.shapes.size());
-  for (size_t shape = 0; shape < config_.shapes.size(); ++shape) {
-    for (const Side side : config_.sides) {
-      const size_t slot = 2 * shape + (side == Side::kLeft ? 1 : 0);
-      if (rigs_[slot]) continue;
-      rigs_[slot] = std::make_unique<const HandRig>(
-          BuildRig(GenerateHandMesh(config_.shapes[shape].shape, side), side));
-    }
-  }
+  for (std::unique_ptr<RigSlot>& rig : rigs_) rig = std::make_unique<RigSlot>();
 }
 
 DatasetGenerator::~DatasetGenerator() = default;
+
+const HandRig& DatasetGenerator::Rig(size_t slot) const {
+  RigSlot& rig = *rigs_[slot];
+  // A rig is a pure function of its shape and side: whichever thread builds it.
+  std::call_once(rig.built, [&] {
+    const Side side = slot % 2 == 1 ? Side::kLeft : Side::kRight;
+    rig.rig = std::make_unique<const HandRig>(
+        BuildRig(GenerateHandMesh(config_.shapes[slot / 2].shape, side), side));
+  });
+  return *rig.rig;
+}
 
 DatasetGenerator::Worker::Worker(const DatasetGenerator& generator)
     : generator_(generator), cameras_(std::make_unique<Cameras>()) {
@@ -230,7 +240,7 @@ void DatasetGenerator::Worker::Make(std::uint64_t index, DatasetItem* item) {
   const size_t slot = 2 * item->sample.shape + (item->sample.side == Side::kLeft ? 1 : 0);
   std::unique_ptr<SimulatedCamera>& camera = cameras_->by_rig[slot];
   if (!camera) {
-    camera = std::make_unique<SimulatedCamera>(*generator_.rigs_[slot], config.intrinsics,
+    camera = std::make_unique<SimulatedCamera>(generator_.Rig(slot), config.intrinsics,
                                                config.sensor.parameters, config.seed);
   }
   // The item index is the sensor's frame index: its noise is the item's own.

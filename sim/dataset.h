@@ -76,8 +76,10 @@ struct DatasetItem {
   FrameGroundTruth truth;
 };
 
-// Renders items. The rigs (one per shape and side) are built once, at construction;
-// each thread makes its items through its own Worker.
+// Renders items. The rigs (one per shape and side) are built once each, on first use,
+// by the Worker that needs it first (so workers on several threads build different
+// rigs at the same time, and rigs no item uses are never built); each thread makes its
+// items through its own Worker.
 class DatasetGenerator {
  public:
   explicit DatasetGenerator(DatasetConfig config);
@@ -102,8 +104,11 @@ class DatasetGenerator {
   const DatasetConfig& config() const { return config_; }
 
  private:
+  struct RigSlot;
+  const HandRig& Rig(size_t slot) const;  // builds it on first use; thread-safe
+
   DatasetConfig config_;
-  std::vector<std::unique_ptr<const HandRig>> rigs_;  // [shape * 2 + side]
+  std::vector<std::unique_ptr<RigSlot>> rigs_;  // [shape * 2 + side]
 };
 
 }  // namespace handloop::sim

@@ -15,6 +15,7 @@
 
 #include "sim/hand_pose.h"
 #include "sim/input_error.h"
+#include "sim/internal/dataset_checksum.h"
 #include "sim/internal/fnv1a.h"
 #include "sim/internal/json_lines.h"
 #include "sim/internal/png_writer.h"
@@ -31,11 +32,7 @@ std::string ItemName(std::uint64_t index) {
   return name;
 }
 
-std::string Checksum(const std::string& bytes) {
-  internal::Fnv1a64 hash;
-  hash.Bytes(bytes.data(), bytes.size());
-  return hash.Hex();
-}
+std::string Checksum(const std::string& bytes) { return internal::DatasetChecksum(bytes); }
 
 // Writes bytes to a temporary sibling, then renames it to path: path is whole or absent.
 void WriteAtomically(const fs::path& path, const std::string& bytes) {
@@ -55,7 +52,8 @@ void WriteAtomically(const fs::path& path, const std::string& bytes) {
   }
 }
 
-json AnnotationJson(const DatasetConfig& config, const DatasetItem& item) {
+// sensor: SensorProfileJson(config.sensor), parsed once per job.
+json AnnotationJson(const DatasetConfig& config, const json& sensor, const DatasetItem& item) {
   const DatasetShape& shape = config.shapes[item.sample.shape];
   json dofs = json::object();
   for (int dof = 0; dof < kNumDofs; ++dof) {
@@ -87,7 +85,7 @@ json AnnotationJson(const DatasetConfig& config, const DatasetItem& item) {
         {"cx", in.cx},
         {"cy", in.cy}}},
       {"camera_from_world", json::array({{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}})},
-      {"sensor", json::parse(SensorProfileJson(config.sensor))},
+      {"sensor", sensor},
       {"units", "mm, rad; keypoints in the common 21-point order; world = camera frame"}};
 }
 
@@ -173,6 +171,7 @@ DatasetJobResult RunDatasetJob(const DatasetGenerator& generator, const DatasetJ
   std::atomic<bool> stop{false};
   std::exception_ptr failure;
   std::uint64_t finished = 0;
+  const json sensor = json::parse(SensorProfileJson(config.sensor));
   auto work = [&] {
     DatasetGenerator::Worker worker = generator.MakeWorker();
     DatasetItem item;
@@ -184,7 +183,7 @@ DatasetJobResult RunDatasetJob(const DatasetGenerator& generator, const DatasetJ
         const std::string name = ItemName(item.index);
         const std::string depth = internal::EncodeGreyPng(item.depth, job.png_compression);
         const std::string labels = internal::EncodeGreyPng(item.labels, job.png_compression);
-        const std::string annotation = AnnotationJson(config, item).dump() + "\n";
+        const std::string annotation = AnnotationJson(config, sensor, item).dump() + "\n";
         WriteAtomically(job.out / "depth" / (name + ".png"), depth);
         WriteAtomically(job.out / "labels" / (name + ".png"), labels);
         WriteAtomically(job.out / "annotations" / (name + ".json"), annotation);

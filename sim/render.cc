@@ -358,7 +358,11 @@ void DepthRenderer::Impl::WriteRow(const RowTargets& row, int y, int x0, int x1,
   WriteDepths(depth + x0, x1 - x0, row.depth_mm ? row.depth_mm + x0 : nullptr,
               row.depth_16u ? row.depth_16u + x0 : nullptr);
   if (row.labels) {
-    for (int x = x0; x < x1; ++x) {
+    // Only the mesh's pixels (within its bounds, on a row it covers) have a label.
+    ClearSpan(row.labels, x0, x1);
+    const int mesh_x0 = mesh_hits ? std::max(x0, mesh_bounds_.x0) : x1;
+    const int mesh_x1 = mesh_hits ? std::min(x1, mesh_bounds_.x1) : x1;
+    for (int x = mesh_x0; x < mesh_x1; ++x) {
       std::uint8_t label = 0;
       if (which[x] == kHitMesh) {
         // The corner with the largest barycentric weight; ties go to the lower corner.

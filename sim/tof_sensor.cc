@@ -1,5 +1,7 @@
 #include "sim/tof_sensor.h"
 
+#include <emmintrin.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -19,6 +21,32 @@ using internal::ReturnModel;
 
 bool HasImage(const cv::Mat& image, const CameraIntrinsics& intrinsics, int type) {
   return image.type() == type && image.rows == intrinsics.height && image.cols == intrinsics.width;
+}
+
+// measured_z += sigma * depth_normal with sigma = depth_noise / amplitude (0 without
+// amplitude), measured_amplitude += amplitude_noise * amplitude_normal, over [begin, end):
+// four pixels at a time in SSE, the scalar loop's bits.
+void AddNoise(float depth_noise, float amplitude_noise, const float* amplitude,
+              const float* depth_normal, const float* amplitude_normal, int begin, int end,
+              float* measured_z, float* measured_amplitude) {
+  const __m128 depth4 = _mm_set1_ps(depth_noise), amplitude4 = _mm_set1_ps(amplitude_noise);
+  const __m128 zero = _mm_setzero_ps();
+  int x = begin;
+  for (; x + 4 <= end; x += 4) {
+    const __m128 a = _mm_loadu_ps(amplitude + x);
+    // The division's inf or NaN where amplitude <= 0 is masked to the scalar's 0.
+    const __m128 sigma = _mm_and_ps(_mm_cmpgt_ps(a, zero), _mm_div_ps(depth4, a));
+    _mm_storeu_ps(measured_z + x, _mm_add_ps(_mm_loadu_ps(measured_z + x),
+                                             _mm_mul_ps(sigma, _mm_loadu_ps(depth_normal + x))));
+    _mm_storeu_ps(measured_amplitude + x,
+                  _mm_add_ps(_mm_loadu_ps(measured_amplitude + x),
+                             _mm_mul_ps(amplitude4, _mm_loadu_ps(amplitude_normal + x))));
+  }
+  for (; x < end; ++x) {
+    const float sigma = amplitude[x] > 0.f ? depth_noise / amplitude[x] : 0.f;
+    measured_z[x] += sigma * depth_normal[x];
+    measured_amplitude[x] += amplitude_noise * amplitude_normal[x];
+  }
 }
 
 }  // namespace
@@ -55,9 +83,9 @@ class TimeOfFlightSensor::Impl {
   void MixEdgeRow(int y, WorkerState* state);
   void FinishRow(int y, WorkerState* state);
   void RunStage(Stage stage);
-  // The random words of row y's pixels (word x for pixel x): RandomBits of the
-  // pixel index / 4, word pixel index % 4.
-  const std::uint32_t* RowWords(RandomStream stream, std::uint32_t frame, int y,
+  // The random words of row y's pixels begin .. end - 1 (word x - begin for pixel x):
+  // RandomBits of the pixel index / 4, word pixel index % 4.
+  const std::uint32_t* RowWords(RandomStream stream, std::uint32_t frame, int y, int begin, int end,
                                 WorkerState* state) const;
   bool EdgesNeeded() const {
     return parameters_.supersample > 1 || parameters_.edge_jitter_px > 0.0;
@@ -72,6 +100,7 @@ class TimeOfFlightSensor::Impl {
   const int num_threads_;
   const ReturnModel model_;
   std::vector<double> ray_x_, ray_y_;  // centre ray directions per column and row
+  std::vector<float> ray_x_squared_;   // float(ray_x_^2), for range^2 = z^2 (that + ray_y^2 + 1)
 
   // This frame's state.
   std::uint32_t frame_index_ = 0;
@@ -106,7 +135,10 @@ TimeOfFlightSensor::Impl::Impl(const CameraIntrinsics& intrinsics,
     throw std::invalid_argument("TimeOfFlightSensor: intrinsics need width, height, fx, fy > 0");
   }
   if (threads < 1) throw std::invalid_argument("TimeOfFlightSensor: threads must be >= 1");
-  for (int x = 0; x < intrinsics.width; ++x) ray_x_.push_back((x - intrinsics.cx) / intrinsics.fx);
+  for (int x = 0; x < intrinsics.width; ++x) {
+    ray_x_.push_back((x - intrinsics.cx) / intrinsics.fx);
+    ray_x_squared_.push_back(static_cast<float>(ray_x_.back() * ray_x_.back()));
+  }
   for (int y = 0; y < intrinsics.height; ++y) ray_y_.push_back((y - intrinsics.cy) / intrinsics.fy);
   const size_t pixels = static_cast<size_t>(intrinsics.width) * intrinsics.height;
   z_.resize(pixels);
@@ -238,10 +270,25 @@ void TimeOfFlightSensor::Impl::ExposeRow(int y, WorkerState* state) {
   float* z = &z_[static_cast<size_t>(y) * width];
   float* amplitude = &amplitude_[static_cast<size_t>(y) * width];
   const float row_norm = static_cast<float>(ray_y_[y] * ray_y_[y] + 1.0);
-  for (int x = 0; x < width; ++x) {
-    const float norm_squared = static_cast<float>(ray_x_[x] * ray_x_[x]) + row_norm;
-    const float range_squared = depth[x] * depth[x] * norm_squared;
-    z[x] = depth[x];
+  std::copy(depth, depth + width, z);
+  // ReturnModel::Amplitude four pixels at a time, in its order of operations; misses
+  // (depth 0) are masked to 0.
+  const __m128 row_norm4 = _mm_set1_ps(row_norm), zero = _mm_setzero_ps();
+  const __m128 reference =
+      _mm_set1_ps(ReturnModel::kReferenceRangeMm * ReturnModel::kReferenceRangeMm);
+  int x = 0;
+  for (; x + 4 <= width; x += 4) {
+    const __m128 d = _mm_loadu_ps(depth + x);
+    const __m128 range_squared =
+        _mm_mul_ps(_mm_mul_ps(d, d), _mm_add_ps(_mm_loadu_ps(&ray_x_squared_[x]), row_norm4));
+    const __m128 albedo = _mm_setr_ps(model_.Albedo(ids[x]), model_.Albedo(ids[x + 1]),
+                                      model_.Albedo(ids[x + 2]), model_.Albedo(ids[x + 3]));
+    const __m128 value = _mm_div_ps(
+        _mm_mul_ps(_mm_mul_ps(albedo, _mm_loadu_ps(cosines + x)), reference), range_squared);
+    _mm_storeu_ps(amplitude + x, _mm_and_ps(_mm_cmpgt_ps(d, zero), value));
+  }
+  for (; x < width; ++x) {
+    const float range_squared = depth[x] * depth[x] * (ray_x_squared_[x] + row_norm);
     amplitude[x] = depth[x] > 0.f ? model_.Amplitude(ids[x], cosines[x], range_squared) : 0.f;
   }
   if (EdgesNeeded()) MixEdgeRow(y, state);
@@ -301,13 +348,14 @@ void TimeOfFlightSensor::Impl::MixEdgeRow(int y, WorkerState* state) {
 }
 
 const std::uint32_t* TimeOfFlightSensor::Impl::RowWords(RandomStream stream, std::uint32_t frame,
-                                                        int y, WorkerState* state) const {
-  const size_t row_start = static_cast<size_t>(y) * intrinsics_.width;
-  const std::uint32_t first = static_cast<std::uint32_t>(row_start / 4);
-  const std::uint32_t last = static_cast<std::uint32_t>((row_start + intrinsics_.width - 1) / 4);
+                                                        int y, int begin, int end,
+                                                        WorkerState* state) const {
+  const size_t span_start = static_cast<size_t>(y) * intrinsics_.width + begin;
+  const std::uint32_t first = static_cast<std::uint32_t>(span_start / 4);
+  const std::uint32_t last = static_cast<std::uint32_t>((span_start + (end - begin) - 1) / 4);
   RandomBitsRun(seed_, stream, frame, first, static_cast<int>(last - first + 1),
                 state->words.data());
-  return state->words.data() + (row_start - 4 * static_cast<size_t>(first));
+  return state->words.data() + (span_start - 4 * static_cast<size_t>(first));
 }
 
 void TimeOfFlightSensor::Impl::FinishRow(int y, WorkerState* state) {
@@ -332,31 +380,35 @@ void TimeOfFlightSensor::Impl::FinishRow(int y, WorkerState* state) {
   float* measured_amplitude = state->measured_amplitude.data();
   std::copy(z, z + width, measured_z);
   std::copy(amplitude, amplitude + width, measured_amplitude);
-  if (Noisy()) {
+  // A pixel without a return reads out as "no return" whatever its noise, so noise is
+  // drawn only over [begin, end), the row's span of returns (every pixel's draw is
+  // its own: the same bits as drawing the whole row).
+  const auto returned = [z, amplitude](int x) { return amplitude[x] > 0.f && z[x] > 0.f; };
+  int begin = 0, end = width;
+  while (begin < end && !returned(begin)) ++begin;
+  while (end > begin && !returned(end - 1)) --end;
+  if (Noisy() && begin < end) {
     // One draw serves four pixels: 16 bits each of depth and amplitude noise. The
     // table lookups come first, so the arithmetic after them vectorizes.
-    const std::uint32_t* words = RowWords(RandomStream::kSensorDepthNoise, frame_index_, y, state);
+    const std::uint32_t* words =
+        RowWords(RandomStream::kSensorDepthNoise, frame_index_, y, begin, end, state);
     const float* normal = StandardNormal16BitTable();
     float* depth_normal = state->depth_normal.data();
     float* amplitude_normal = state->amplitude_normal.data();
-    for (int x = 0; x < width; ++x) {
-      depth_normal[x] = normal[words[x] & 0xFFFFu];
-      amplitude_normal[x] = normal[words[x] >> 16];
+    for (int x = begin; x < end; ++x) {
+      depth_normal[x] = normal[words[x - begin] & 0xFFFFu];
+      amplitude_normal[x] = normal[words[x - begin] >> 16];
     }
-    const float depth_noise = static_cast<float>(p.depth_noise_mm_at_300mm);
-    const float amplitude_noise = static_cast<float>(p.amplitude_noise);
-    for (int x = 0; x < width; ++x) {
-      const float sigma = amplitude[x] > 0.f ? depth_noise / amplitude[x] : 0.f;
-      measured_z[x] += sigma * depth_normal[x];
-      measured_amplitude[x] += amplitude_noise * amplitude_normal[x];
-    }
+    AddNoise(static_cast<float>(p.depth_noise_mm_at_300mm), static_cast<float>(p.amplitude_noise),
+             amplitude, depth_normal, amplitude_normal, begin, end, measured_z, measured_amplitude);
   }
-  if (p.fixed_pattern_mm > 0.0) {
+  if (p.fixed_pattern_mm > 0.0 && begin < end) {
     // Frame 0 for every frame: the pattern is fixed.
-    const std::uint32_t* words = RowWords(RandomStream::kSensorFixedPattern, 0, y, state);
+    const std::uint32_t* words =
+        RowWords(RandomStream::kSensorFixedPattern, 0, y, begin, end, state);
     const float* normal = StandardNormal16BitTable();
     const float sigma = static_cast<float>(p.fixed_pattern_mm);
-    for (int x = 0; x < width; ++x) measured_z[x] += sigma * normal[words[x] & 0xFFFFu];
+    for (int x = begin; x < end; ++x) measured_z[x] += sigma * normal[words[x - begin] & 0xFFFFu];
   }
 
   internal::ReadoutRules rules;
