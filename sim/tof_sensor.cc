@@ -300,8 +300,26 @@ void TimeOfFlightSensor::Impl::ExposeRow(int y, WorkerState* state) {
   }
 }
 
+namespace {
+
+// True when rows y - 1 .. y + 1 (those in the image) hit nothing: depth and object
+// id all zero, so no pixel of row y can be on an edge (MarkEdgePixels would mark none).
+bool NothingAround(const RenderedFrame& ideal, int y) {
+  for (int row = std::max(0, y - 1); row <= std::min(ideal.depth_mm.rows - 1, y + 1); ++row) {
+    const auto* depth = ideal.depth_mm.ptr<std::uint32_t>(row);  // float bits: 0 is +0.f
+    const std::uint8_t* ids = ideal.object_ids.ptr<std::uint8_t>(row);
+    std::uint32_t any = 0;
+    for (int x = 0; x < ideal.depth_mm.cols; ++x) any |= depth[x] | ids[x];
+    if (any != 0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 void TimeOfFlightSensor::Impl::MixEdgeRow(int y, WorkerState* state) {
   const int width = intrinsics_.width;
+  if (NothingAround(*ideal_, y)) return;
   const int marked = internal::MarkEdgePixels(ideal_->depth_mm, ideal_->object_ids, y,
                                               static_cast<float>(parameters_.edge_depth_step_mm),
                                               state->edge_row.data());
