@@ -242,6 +242,16 @@ void DatasetGenerator::Worker::Make(std::uint64_t index, DatasetItem* item) {
   if (!camera) {
     camera = std::make_unique<SimulatedCamera>(generator_.Rig(slot), config.intrinsics,
                                                config.sensor.parameters, config.seed);
+    // The renderer builds its BVH at the first frame and only refits it later, and a
+    // ray through a shared triangle edge may take either triangle depending on the
+    // tree. So the first frame is always the open hand 400 mm in front of the camera,
+    // never the first item this worker happens to make: the tree, and so every item,
+    // is the same whichever worker, thread or shard makes it.
+    SceneState canonical;
+    Eigen::Isometry3d transform = Eigen::Isometry3d::Identity();
+    transform.translation() = Eigen::Vector3d(0.0, 50.0, 400.0);
+    canonical.hand_pose.SetGlobalTransform(transform);
+    camera->Capture(canonical, 0, 0.0, &cameras_->captured);
   }
   // The item index is the sensor's frame index: its noise is the item's own.
   camera->Capture(item->sample.scene, static_cast<std::uint32_t>(index), 0.0, &cameras_->captured);
