@@ -111,6 +111,29 @@ TEST(DatasetGeneratorTest, AnItemIsTheSameBytesWhicheverWorkerMakesItAndShowsThe
   EXPECT_GT(valid_hand_pixels, 0.6 * hand_pixels);
 }
 
+TEST(DatasetGeneratorTest, AnItemDoesNotDependOnTheItemsItsWorkerMadeBefore) {
+  // Item 762 of the default config has a sub-ray through a shared triangle edge whose
+  // hit depended on the BVH, which was built from the first item a worker's camera
+  // made: one depth pixel was 312 or 325 mm by the order the items came in.
+  const DatasetConfig config = DefaultDatasetConfig();
+  const DatasetGenerator generator(config);
+  constexpr std::uint64_t kItem = 762;
+  const int shape = SampleDatasetItem(config, kItem).shape;
+  std::vector<std::uint64_t> before;  // the first items of the same rig
+  for (std::uint64_t i = 0; before.size() < 3; ++i) {
+    if (SampleDatasetItem(config, i).shape == shape) before.push_back(i);
+  }
+  DatasetItem fresh, other;
+  generator.MakeWorker().Make(kItem, &fresh);
+  for (const std::uint64_t first : before) {
+    DatasetGenerator::Worker worker = generator.MakeWorker();
+    worker.Make(first, &other);
+    worker.Make(kItem, &other);
+    EXPECT_EQ(cv::norm(fresh.depth, other.depth, cv::NORM_INF), 0.0) << "after item " << first;
+    EXPECT_EQ(cv::norm(fresh.labels, other.labels, cv::NORM_INF), 0.0) << "after item " << first;
+  }
+}
+
 TEST(DatasetConfigTest, ParsesEveryKeyAndRefusesBadOnesWithTheLine) {
   const DatasetConfig config = ParseDatasetConfig(
       "seed: 9\n"
