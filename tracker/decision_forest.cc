@@ -225,6 +225,20 @@ std::array<float, kForestLabels> DecisionForest::Distribution(const cv::Mat& dep
   return sum;
 }
 
+std::uint8_t DecisionForest::Label(const cv::Mat& depth, int x, int y) const {
+  const DepthProbe probe(config_.min_depth_mm, config_.max_depth_mm);
+  if (trees_.empty() || probe.At(depth, x, y) >= kForestBackgroundMm) return 0;
+  const auto distribution = Distribution(depth, x, y);
+  return static_cast<std::uint8_t>(
+      std::max_element(distribution.begin(), distribution.end()) - distribution.begin());
+}
+
+void DecisionForest::Labels(const cv::Mat& depth, const std::vector<cv::Point>& pixels,
+                            std::vector<std::uint8_t>* labels) const {
+  labels->resize(pixels.size());
+  for (size_t i = 0; i < pixels.size(); ++i) (*labels)[i] = Label(depth, pixels[i].x, pixels[i].y);
+}
+
 cv::Mat DecisionForest::Classify(const cv::Mat& depth) const {
   const DepthProbe probe(config_.min_depth_mm, config_.max_depth_mm);
   cv::Mat labels(depth.size(), CV_8UC1, cv::Scalar(0));

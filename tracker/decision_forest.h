@@ -68,6 +68,16 @@ class DecisionForest {
 
   // The averaged class distribution at pixel (x, y) of depth (CV_16UC1).
   std::array<float, kForestLabels> Distribution(const cv::Mat& depth, int x, int y) const;
+  // The part label of pixel (x, y) of depth (CV_16UC1, mm), for the tracker's per-quad
+  // majority vote: the argmax of Distribution(depth, x, y), ties to the lower label.
+  // 0 when (x, y) is outside the image, its depth is outside the working volume
+  // [min_depth_mm, max_depth_mm] (no measurement included), or the forest has no trees.
+  // Deterministic: a pure function of the model, the depth image and (x, y); thread-safe
+  // (const, no mutable state). Classify(depth).at<uint8_t>(y, x) == Label(depth, x, y).
+  std::uint8_t Label(const cv::Mat& depth, int x, int y) const;
+  // Label() of each pixel in `pixels` (x, y), in order, into `labels` (resized).
+  void Labels(const cv::Mat& depth, const std::vector<cv::Point>& pixels,
+              std::vector<std::uint8_t>* labels) const;
   // Labels (CV_8UC1) of the foreground pixels, 0 elsewhere.
   cv::Mat Classify(const cv::Mat& depth) const;
 

@@ -104,6 +104,47 @@ TEST(DecisionForestTest, ATreeIsTheSameWhateverTheThreadCount) {
             0);
 }
 
+TEST(DecisionForestTest, LabelIsTheArgmaxOfTheDistributionAndAgreesWithClassify) {
+  DecisionForest forest(SmallConfig(1));
+  const std::vector<ForestImage> images = TrainingScenes();
+  for (int tree = 0; tree < 2; ++tree) {
+    forest.AddTree(DecisionForest::TrainTree(images, forest.config(), tree));
+  }
+  const ForestImage scene = Scene(330, 170, 120);
+  const cv::Mat classified = forest.Classify(scene.depth);
+  std::vector<cv::Point> pixels;
+  int foreground = 0;
+  for (int y = 0; y < scene.depth.rows; y += 3) {
+    for (int x = 0; x < scene.depth.cols; x += 3) {
+      pixels.emplace_back(x, y);
+      const std::uint8_t label = forest.Label(scene.depth, x, y);
+      ASSERT_EQ(label, classified.at<std::uint8_t>(y, x)) << x << "," << y;
+      if (scene.depth.at<std::uint16_t>(y, x) == 0) {
+        ASSERT_EQ(label, 0);
+        continue;
+      }
+      ++foreground;
+      const auto distribution = forest.Distribution(scene.depth, x, y);
+      for (int l = 0; l < kForestLabels; ++l) {
+        // The argmax; an equal probability only at a higher label.
+        ASSERT_TRUE(distribution[l] < distribution[label] ||
+                    (distribution[l] == distribution[label] && l >= label));
+      }
+    }
+  }
+  EXPECT_GT(foreground, 100);
+  std::vector<std::uint8_t> labels;
+  forest.Labels(scene.depth, pixels, &labels);
+  ASSERT_EQ(labels.size(), pixels.size());
+  for (size_t i = 0; i < pixels.size(); ++i) {
+    ASSERT_EQ(labels[i], classified.at<std::uint8_t>(pixels[i].y, pixels[i].x));
+  }
+  // Outside the image and without trees: 0.
+  EXPECT_EQ(forest.Label(scene.depth, -1, 5), 0);
+  EXPECT_EQ(forest.Label(scene.depth, 320, 5), 0);
+  EXPECT_EQ(DecisionForest(SmallConfig(1)).Label(scene.depth, 170, 120), 0);
+}
+
 TEST(DecisionForestTest, ModelFilesRoundTripAndDamageIsRefused) {
   DecisionForest forest(SmallConfig(1));
   const std::vector<ForestImage> images = TrainingScenes();
