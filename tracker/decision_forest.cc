@@ -1,255 +1,163 @@
+// Inference of the decision forest (decision_forest.h) on a flat copy of its trees;
+// training is in decision_forest_training.cc, the model file in decision_forest_io.cc.
 #include "tracker/decision_forest.h"
 
 #include <algorithm>
-#include <cmath>
-#include <cstring>
 #include <stdexcept>
-#include <thread>
+#include <vector>
 
-#include "tracker/internal/splitmix.h"
+#include "tracker/internal/forest_feature.h"
 
 namespace handloop::tracker {
-namespace {
 
-// A pure function of its keys: training draws depend on nothing else.
-std::uint64_t Hash(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
-  return internal::SplitMix64(
-      internal::SplitMix64(internal::SplitMix64(internal::SplitMix64(seed) ^ a) ^ b) ^ c);
+void DecisionForest::AddTree(DecisionTree tree) {
+  trees_.push_back(std::move(tree));
+  // The flat copy inference walks: every tree's nodes in one array, a node's `next` the
+  // index of its left child (right: next + 1) or ~leaf; leaves pre-divided by the tree
+  // count, so their sum in tree order is Distribution()'s average bit for bit.
+  flat_nodes_.clear();
+  flat_leaves_.clear();
+  roots_.clear();
+  const float trees = static_cast<float>(trees_.size());
+  for (const DecisionTree& t : trees_) {
+    const auto base = static_cast<std::int32_t>(flat_nodes_.size());
+    const auto leaf_base = static_cast<std::int32_t>(flat_leaves_.size() / kForestLabels);
+    roots_.push_back(base);
+    for (const ForestNode& node : t.nodes) {
+      FlatNode flat;
+      std::copy(node.u, node.u + 2, flat.u);
+      std::copy(node.v, node.v + 2, flat.v);
+      flat.threshold = node.threshold;
+      flat.next = node.left >= 0 ? base + node.left : ~(leaf_base + node.leaf);
+      flat_nodes_.push_back(flat);
+    }
+    for (const auto& leaf : t.leaves) {
+      for (const float p : leaf) flat_leaves_.push_back(p / trees);
+    }
+  }
 }
 
-float Uniform(std::uint64_t bits) { return static_cast<float>((bits >> 40) * (1.0 / (1 << 24))); }
+size_t DecisionForest::MemoryBytes() const {
+  size_t bytes = sizeof *this + flat_nodes_.capacity() * sizeof(FlatNode) +
+                 flat_leaves_.capacity() * sizeof(float) + roots_.capacity() * sizeof(int);
+  for (const DecisionTree& tree : trees_) {
+    bytes += sizeof tree + tree.nodes.capacity() * sizeof(ForestNode) +
+             tree.leaves.capacity() * sizeof(tree.leaves[0]);
+  }
+  return bytes;
+}
 
-struct Sample {
-  std::int32_t image;
-  std::int16_t x, y;
+// Sums the leaves pixel (x, y), depth d = 1 / inverse, reaches into `sum`.
+void DecisionForest::Accumulate(const internal::DepthView& view, int x, int y, float inverse,
+                                float* sum) const {
+  for (const std::int32_t root : roots_) {
+    std::int32_t index = root;
+    while (flat_nodes_[index].next >= 0) {
+      const FlatNode& node = flat_nodes_[index];
+      index = node.next + (view.Feature(x, y, inverse, node.u, node.v) < node.threshold ? 0 : 1);
+    }
+    const float* leaf =
+        &flat_leaves_[static_cast<size_t>(~flat_nodes_[index].next) * kForestLabels];
+    for (int l = 0; l < kForestLabels; ++l) sum[l] += leaf[l];
+  }
+}
+
+std::uint8_t DecisionForest::LabelAt(const internal::DepthView& view, int x, int y) const {
   std::uint8_t label;
-};
-
-class DepthProbe {
- public:
-  DepthProbe(float min_mm, float max_mm) : min_(min_mm), max_(max_mm) {}
-  float At(const cv::Mat& depth, int x, int y) const {
-    if (x < 0 || y < 0 || x >= depth.cols || y >= depth.rows) return kForestBackgroundMm;
-    const float z = depth.at<std::uint16_t>(y, x);
-    return z < min_ || z > max_ ? kForestBackgroundMm : z;
-  }
-  float Feature(const cv::Mat& depth, int x, int y, const float u[2], const float v[2]) const {
-    const float d = At(depth, x, y);
-    const auto probe = [&](const float o[2]) {
-      return At(depth, x + static_cast<int>(std::lround(o[0] / d)),
-                y + static_cast<int>(std::lround(o[1] / d)));
-    };
-    return probe(u) - probe(v);
-  }
-
- private:
-  float min_, max_;
-};
-
-double Entropy(const std::array<double, kForestLabels>& histogram, double total) {
-  if (total <= 0) return 0.0;
-  double entropy = 0.0;
-  for (double count : histogram) {
-    if (count > 0) entropy -= count / total * std::log2(count / total);
-  }
-  return entropy;
+  const cv::Point pixel(x, y);
+  LabelBatch(view, &pixel, 1, &label);
+  return label;
 }
 
-struct Split {
-  double gain = 0.0;
-  int candidate = -1;  // offset index; ties go to the lower index, then threshold
-  float u[2] = {0, 0}, v[2] = {0, 0};
-  float threshold = 0;
-};
-
-// The best split among candidate offsets [first, last) of a node.
-Split BestSplit(const std::vector<ForestImage>& images, const std::vector<Sample>& samples,
-                size_t begin, size_t end, const ForestTrainingConfig& config, std::uint64_t key,
-                int first, int last, const DepthProbe& probe) {
-  const size_t count = end - begin;
-  std::array<double, kForestLabels> parent{};
-  for (size_t i = begin; i < end; ++i) parent[samples[i].label] += 1;
-  const double parent_entropy = Entropy(parent, static_cast<double>(count));
-  const int thresholds = config.thresholds_per_offset;
-  std::vector<float> features(count);
-  std::vector<float> cuts(thresholds);
-  std::vector<std::array<double, kForestLabels>> bins(thresholds + 1);
-  Split best;
-  for (int c = first; c < last; ++c) {
-    float u[2], v[2];
-    for (int axis = 0; axis < 2; ++axis) {
-      u[axis] = (2 * Uniform(Hash(key, c, 0, axis)) - 1) * config.max_offset;
-      v[axis] = (2 * Uniform(Hash(key, c, 1, axis)) - 1) * config.max_offset;
+// Label() of `count` pixels. Foreground pixels walk each tree kLanes at a time, one
+// node of each in turn: their memory reads overlap instead of waiting one on another
+// (the walk is latency-bound). Each pixel's arithmetic is Accumulate()'s.
+void DecisionForest::LabelBatch(const internal::DepthView& view, const cv::Point* pixels,
+                                size_t count, std::uint8_t* labels) const {
+  constexpr int kLanes = 8;
+  size_t i = 0;
+  while (i < count) {
+    int xs[kLanes], ys[kLanes], slot[kLanes];
+    float inverse[kLanes];
+    int lanes = 0;
+    for (; i < count && lanes < kLanes; ++i) {
+      const float d = view.At(pixels[i].x, pixels[i].y);
+      labels[i] = 0;
+      if (roots_.empty() || d >= kForestBackgroundMm) continue;
+      xs[lanes] = pixels[i].x, ys[lanes] = pixels[i].y, inverse[lanes] = 1.0f / d;
+      slot[lanes++] = static_cast<int>(i);
     }
-    for (size_t i = 0; i < count; ++i) {
-      const Sample& s = samples[begin + i];
-      features[i] = probe.Feature(images[s.image].depth, s.x, s.y, u, v);
-    }
-    for (int t = 0; t < thresholds; ++t) cuts[t] = features[Hash(key, c, 2, t) % count];
-    std::sort(cuts.begin(), cuts.end());
-    for (auto& bin : bins) bin.fill(0.0);
-    for (size_t i = 0; i < count; ++i) {
-      // Bin b: cuts[b - 1] <= f < cuts[b]; left of threshold t are the bins <= t.
-      const int b =
-          static_cast<int>(std::upper_bound(cuts.begin(), cuts.end(), features[i]) - cuts.begin());
-      bins[b][samples[begin + i].label] += 1;
-    }
-    std::array<double, kForestLabels> left{};
-    double left_count = 0;
-    for (int t = 0; t < thresholds; ++t) {
-      for (int l = 0; l < kForestLabels; ++l) left[l] += bins[t][l], left_count += bins[t][l];
-      const double right_count = count - left_count;
-      if (left_count < config.min_samples_per_leaf || right_count < config.min_samples_per_leaf) {
-        continue;
-      }
-      std::array<double, kForestLabels> right;
-      for (int l = 0; l < kForestLabels; ++l) right[l] = parent[l] - left[l];
-      const double gain = parent_entropy - (left_count * Entropy(left, left_count) +
-                                            right_count * Entropy(right, right_count)) /
-                                               count;
-      if (gain > best.gain) {
-        best.gain = gain;
-        best.candidate = c;
-        std::copy(u, u + 2, best.u);
-        std::copy(v, v + 2, best.v);
-        best.threshold = cuts[t];
-      }
-    }
-  }
-  return best;
-}
-
-}  // namespace
-
-DecisionTree DecisionForest::TrainTree(const std::vector<ForestImage>& images,
-                                       const ForestTrainingConfig& config, int tree_index) {
-  if (images.empty()) throw std::invalid_argument("TrainTree: no training images");
-  const DepthProbe probe(config.min_depth_mm, config.max_depth_mm);
-  const std::uint64_t tree_key = Hash(config.seed, 0x74726565 /* "tree" */, tree_index, 0);
-  // Bagging: the images drawn with replacement, then foreground pixels of each.
-  std::vector<Sample> samples;
-  for (size_t b = 0; b < images.size(); ++b) {
-    const int image = static_cast<int>(Hash(tree_key, 1, b, 0) % images.size());
-    const cv::Mat& depth = images[image].depth;
-    std::vector<std::pair<std::int16_t, std::int16_t>> foreground;
-    for (int y = 0; y < depth.rows; ++y) {
-      for (int x = 0; x < depth.cols; ++x) {
-        if (probe.At(depth, x, y) < kForestBackgroundMm) foreground.emplace_back(x, y);
-      }
-    }
-    if (foreground.empty()) continue;
-    for (int j = 0; j < config.pixels_per_image; ++j) {
-      const auto [x, y] = foreground[Hash(tree_key, 2, b, j) % foreground.size()];
-      samples.push_back({image, x, y, images[image].labels.at<std::uint8_t>(y, x)});
-    }
-  }
-  DecisionTree tree;
-  tree.index = tree_index;
-  struct Work {
-    int node;
-    size_t begin, end;
-    int depth;
-  };
-  tree.nodes.emplace_back();
-  std::vector<Work> stack = {{0, 0, samples.size(), 0}};
-  const int threads = std::max(1, config.threads);
-  while (!stack.empty()) {
-    const Work work = stack.back();
-    stack.pop_back();
-    const size_t count = work.end - work.begin;
-    Split best;
-    if (work.depth < config.max_depth && count >= 2u * config.min_samples_per_leaf) {
-      const std::uint64_t key = Hash(tree_key, 3, work.node, 0);
-      std::vector<Split> found(threads);
-      std::vector<std::thread> pool;
-      const int per = (config.offsets_per_node + threads - 1) / threads;
-      for (int t = 0; t < threads; ++t) {
-        const int first = t * per, last = std::min(config.offsets_per_node, first + per);
-        auto job = [&, t, first, last] {
-          found[t] =
-              BestSplit(images, samples, work.begin, work.end, config, key, first, last, probe);
-        };
-        if (t + 1 == threads) {
-          job();
-        } else {
-          pool.emplace_back(job);
+    float sum[kLanes][kForestLabels] = {};
+    for (const std::int32_t root : roots_) {
+      std::int32_t index[kLanes];
+      for (int k = 0; k < lanes; ++k) index[k] = root;
+      for (bool walking = true; walking;) {
+        walking = false;
+        for (int k = 0; k < lanes; ++k) {
+          const FlatNode& node = flat_nodes_[index[k]];
+          if (node.next < 0) continue;
+          walking = true;
+          index[k] =
+              node.next +
+              (view.Feature(xs[k], ys[k], inverse[k], node.u, node.v) < node.threshold ? 0 : 1);
         }
       }
-      for (std::thread& thread : pool) thread.join();
-      // The highest gain; equal gains to the lowest candidate: whatever the threads.
-      for (const Split& split : found) {
-        if (split.gain > best.gain) best = split;
+      for (int k = 0; k < lanes; ++k) {
+        const float* leaf =
+            &flat_leaves_[static_cast<size_t>(~flat_nodes_[index[k]].next) * kForestLabels];
+        for (int l = 0; l < kForestLabels; ++l) sum[k][l] += leaf[l];
       }
     }
-    if (best.candidate < 0) {
-      std::array<float, kForestLabels> distribution{};
-      for (size_t i = work.begin; i < work.end; ++i) distribution[samples[i].label] += 1.0f;
-      for (float& p : distribution) p /= std::max<size_t>(1, count);
-      tree.nodes[work.node].leaf = static_cast<std::int32_t>(tree.leaves.size());
-      tree.leaves.push_back(distribution);
-      continue;
+    for (int k = 0; k < lanes; ++k) {
+      int best = 0;
+      for (int l = 1; l < kForestLabels; ++l) best = sum[k][l] > sum[k][best] ? l : best;
+      labels[slot[k]] = static_cast<std::uint8_t>(best);
     }
-    const auto middle = std::stable_partition(
-        samples.begin() + work.begin, samples.begin() + work.end, [&](const Sample& s) {
-          return probe.Feature(images[s.image].depth, s.x, s.y, best.u, best.v) < best.threshold;
-        });
-    const size_t split = middle - samples.begin();
-    ForestNode& node = tree.nodes[work.node];
-    std::copy(best.u, best.u + 2, node.u);
-    std::copy(best.v, best.v + 2, node.v);
-    node.threshold = best.threshold;
-    node.left = static_cast<std::int32_t>(tree.nodes.size());
-    tree.nodes.emplace_back();
-    tree.nodes.emplace_back();
-    const int left = tree.nodes[work.node].left;
-    stack.push_back({left + 1, split, work.end, work.depth + 1});
-    stack.push_back({left, work.begin, split, work.depth + 1});
   }
-  return tree;
+}
+
+internal::DepthView DecisionForest::View(const cv::Mat& depth) const {
+  if (depth.type() != CV_16UC1) {
+    throw std::invalid_argument("DecisionForest: depth is not CV_16UC1");
+  }
+  return internal::DepthView(depth, config_.min_depth_mm, config_.max_depth_mm,
+                             kForestBackgroundMm);
 }
 
 std::array<float, kForestLabels> DecisionForest::Distribution(const cv::Mat& depth, int x,
                                                               int y) const {
-  const DepthProbe probe(config_.min_depth_mm, config_.max_depth_mm);
+  const internal::DepthView view = View(depth);
   std::array<float, kForestLabels> sum{};
-  for (const DecisionTree& tree : trees_) {
-    int index = 0;
-    while (tree.nodes[index].left >= 0) {
-      const ForestNode& node = tree.nodes[index];
-      index =
-          probe.Feature(depth, x, y, node.u, node.v) < node.threshold ? node.left : node.left + 1;
-    }
-    const auto& leaf = tree.leaves[tree.nodes[index].leaf];
-    for (int l = 0; l < kForestLabels; ++l) sum[l] += leaf[l] / trees_.size();
-  }
+  const float d = view.At(x, y);
+  Accumulate(view, x, y, 1.0f / d, sum.data());
   return sum;
 }
 
 std::uint8_t DecisionForest::Label(const cv::Mat& depth, int x, int y) const {
-  const DepthProbe probe(config_.min_depth_mm, config_.max_depth_mm);
-  if (trees_.empty() || probe.At(depth, x, y) >= kForestBackgroundMm) return 0;
-  const auto distribution = Distribution(depth, x, y);
-  return static_cast<std::uint8_t>(
-      std::max_element(distribution.begin(), distribution.end()) - distribution.begin());
+  return LabelAt(View(depth), x, y);
 }
 
 void DecisionForest::Labels(const cv::Mat& depth, const std::vector<cv::Point>& pixels,
                             std::vector<std::uint8_t>* labels) const {
   labels->resize(pixels.size());
-  for (size_t i = 0; i < pixels.size(); ++i) (*labels)[i] = Label(depth, pixels[i].x, pixels[i].y);
+  LabelBatch(View(depth), pixels.data(), pixels.size(), labels->data());
 }
 
 cv::Mat DecisionForest::Classify(const cv::Mat& depth) const {
-  const DepthProbe probe(config_.min_depth_mm, config_.max_depth_mm);
+  const internal::DepthView view = View(depth);
   cv::Mat labels(depth.size(), CV_8UC1, cv::Scalar(0));
   if (trees_.empty()) return labels;
+  std::vector<cv::Point> pixels;
+  std::vector<std::uint8_t> found;
   for (int y = 0; y < depth.rows; ++y) {
+    pixels.clear();
     for (int x = 0; x < depth.cols; ++x) {
-      if (probe.At(depth, x, y) >= kForestBackgroundMm) continue;
-      const auto distribution = Distribution(depth, x, y);
-      labels.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(
-          std::max_element(distribution.begin(), distribution.end()) - distribution.begin());
+      if (view.At(x, y) < kForestBackgroundMm) pixels.emplace_back(x, y);
     }
+    found.resize(pixels.size());
+    LabelBatch(view, pixels.data(), pixels.size(), found.data());
+    auto* row = labels.ptr<std::uint8_t>(y);
+    for (size_t i = 0; i < pixels.size(); ++i) row[pixels[i].x] = found[i];
   }
   return labels;
 }

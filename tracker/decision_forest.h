@@ -5,7 +5,11 @@
 // Feature of pixel x with offsets (u, v) in pixel-millimetres:
 //   f(x) = D(x + u / d(x)) - D(x + v / d(x)),
 // d(x) the depth at x in mm, D(p) the depth at p or kForestBackgroundMm when p is
-// outside the image, has no measurement or lies outside the working volume.
+// outside the image, has no measurement or lies outside the working volume; u / d(x)
+// is computed as u * (1 / d(x)) and rounded to the nearest pixel, ties to even
+// (tracker/internal/forest_feature.h, shared by training and inference). A node sends a
+// pixel left when f < threshold. tracker/FOREST.md has the training, the file format
+// and the default forest.
 #ifndef HANDLOOP_TRACKER_DECISION_FOREST_H_
 #define HANDLOOP_TRACKER_DECISION_FOREST_H_
 
@@ -16,6 +20,9 @@
 #include <vector>
 
 namespace handloop::tracker {
+namespace internal {
+struct DepthView;
+}  // namespace internal
 
 inline constexpr int kForestLabels = 13;  // 0 = not hand, 1-12 the parts (DESIGN.md)
 inline constexpr float kForestBackgroundMm = 10000.0f;
@@ -23,10 +30,12 @@ inline constexpr float kForestBackgroundMm = 10000.0f;
 struct ForestTrainingConfig {
   int max_depth = 20;
   int pixels_per_image = 500;      // foreground pixels drawn per training image
+  float hand_fraction = 0.0f;      // share of them drawn from the hand (label != 0) only
   int offsets_per_node = 100;      // candidate (u, v) pairs per node
   int thresholds_per_offset = 10;  // candidate thresholds per pair
   int min_samples_per_leaf = 10;
   float max_offset = 60000.0f;  // |u|, |v| per axis, pixel-mm (150 px at 400 mm)
+  float unary_fraction = 0.5f;  // share of candidates with v = 0: f = D(x + u / d) - d
   float min_depth_mm = 150.0f;  // the working volume: foreground
   float max_depth_mm = 600.0f;
   std::uint64_t seed = 1;
@@ -47,8 +56,8 @@ struct ForestNode {
 };
 
 struct DecisionTree {
-  std::int32_t index = 0;  // which tree of the forest: it keys its bag and candidates
-  std::vector<ForestNode> nodes;                         // nodes[0] is the root
+  std::int32_t index = 0;         // which tree of the forest: it keys its bag and candidates
+  std::vector<ForestNode> nodes;  // nodes[0] is the root
   std::vector<std::array<float, kForestLabels>> leaves;  // class distributions
 };
 
@@ -62,7 +71,7 @@ class DecisionForest {
   static DecisionTree TrainTree(const std::vector<ForestImage>& images,
                                 const ForestTrainingConfig& config, int tree_index);
 
-  void AddTree(DecisionTree tree) { trees_.push_back(std::move(tree)); }
+  void AddTree(DecisionTree tree);
   const std::vector<DecisionTree>& trees() const { return trees_; }
   const ForestTrainingConfig& config() const { return config_; }
 
@@ -81,14 +90,30 @@ class DecisionForest {
   // Labels (CV_8UC1) of the foreground pixels, 0 elsewhere.
   cv::Mat Classify(const cv::Mat& depth) const;
 
+  // Bytes this object holds (trees, their flat copy for inference, the object itself).
+  size_t MemoryBytes() const;
+
   // Versioned binary format: magic, version, config, trees, FNV-1a checksum.
   std::string Serialize() const;
   // Throws std::invalid_argument naming the problem (magic, version, size, checksum).
   static DecisionForest Deserialize(const std::string& bytes);
 
  private:
+  struct FlatNode {
+    float u[2], v[2], threshold;
+    std::int32_t next;  // >= 0: left child (right: next + 1); < 0: ~leaf
+  };
+  internal::DepthView View(const cv::Mat& depth) const;
+  void Accumulate(const internal::DepthView& view, int x, int y, float inverse, float* sum) const;
+  std::uint8_t LabelAt(const internal::DepthView& view, int x, int y) const;
+  void LabelBatch(const internal::DepthView& view, const cv::Point* pixels, size_t count,
+                  std::uint8_t* labels) const;
+
   ForestTrainingConfig config_;
   std::vector<DecisionTree> trees_;
+  std::vector<FlatNode> flat_nodes_;
+  std::vector<float> flat_leaves_;  // kForestLabels a leaf, divided by the tree count
+  std::vector<std::int32_t> roots_;
 };
 
 }  // namespace handloop::tracker

@@ -10,7 +10,8 @@ namespace handloop::tracker {
 namespace {
 
 constexpr char kMagic[8] = {'H', 'L', 'F', 'O', 'R', 'E', 'S', 'T'};
-constexpr std::uint32_t kVersion = 1;
+// 2: unary_fraction and hand_fraction in the config, features rounded as internal/forest_feature.h.
+constexpr std::uint32_t kVersion = 2;
 
 std::uint64_t Fnv1a(const std::string& bytes, size_t size) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
@@ -59,7 +60,10 @@ std::string DecisionForest::Serialize() const {
                                    c.thresholds_per_offset, c.min_samples_per_leaf}) {
     Put(&out, value);
   }
-  for (const float value : {c.max_offset, c.min_depth_mm, c.max_depth_mm}) Put(&out, value);
+  for (const float value :
+       {c.max_offset, c.unary_fraction, c.hand_fraction, c.min_depth_mm, c.max_depth_mm}) {
+    Put(&out, value);
+  }
   Put(&out, c.seed);
   Put(&out, static_cast<std::uint32_t>(trees_.size()));
   for (const DecisionTree& tree : trees_) {
@@ -108,6 +112,8 @@ DecisionForest DecisionForest::Deserialize(const std::string& bytes) {
   c.thresholds_per_offset = reader.Get<std::int32_t>("config");
   c.min_samples_per_leaf = reader.Get<std::int32_t>("config");
   c.max_offset = reader.Get<float>("config");
+  c.unary_fraction = reader.Get<float>("config");
+  c.hand_fraction = reader.Get<float>("config");
   c.min_depth_mm = reader.Get<float>("config");
   c.max_depth_mm = reader.Get<float>("config");
   c.seed = reader.Get<std::uint64_t>("config");

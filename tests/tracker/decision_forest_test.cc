@@ -145,6 +145,85 @@ TEST(DecisionForestTest, LabelIsTheArgmaxOfTheDistributionAndAgreesWithClassify)
   EXPECT_EQ(DecisionForest(SmallConfig(1)).Label(scene.depth, 170, 120), 0);
 }
 
+TEST(DecisionForestTest, AForestIsByteForByteTheSameWhateverTheThreadCount) {
+  const std::vector<ForestImage> images = TrainingScenes();
+  std::vector<std::string> models;
+  for (const int threads : {1, 2, 3}) {
+    ForestTrainingConfig config = SmallConfig(threads);
+    config.offsets_per_node = 7;  // candidates shared out unevenly among 2 and 3 threads
+    DecisionForest forest(config);
+    for (int tree = 0; tree < 2; ++tree) {
+      forest.AddTree(DecisionForest::TrainTree(images, config, tree));
+    }
+    ASSERT_GT(forest.trees()[0].nodes.size(), 7u);
+    models.push_back(forest.Serialize());
+  }
+  EXPECT_EQ(models[0], models[1]);
+  EXPECT_EQ(models[0], models[2]);
+}
+
+// The feature as decision_forest.h documents it, on the trees as trained: what the flat
+// copy inference walks must give.
+std::array<float, kForestLabels> ReferenceDistribution(const DecisionForest& forest,
+                                                       const cv::Mat& depth, int x, int y) {
+  const ForestTrainingConfig& c = forest.config();
+  const auto at = [&](int px, int py) {
+    if (px < 0 || py < 0 || px >= depth.cols || py >= depth.rows) return kForestBackgroundMm;
+    const float z = depth.at<std::uint16_t>(py, px);
+    return z < c.min_depth_mm || z > c.max_depth_mm ? kForestBackgroundMm : z;
+  };
+  const float inverse = 1.0f / at(x, y);
+  const auto probe = [&](const float o[2]) {
+    return at(x + static_cast<int>(std::nearbyint(o[0] * inverse)),
+              y + static_cast<int>(std::nearbyint(o[1] * inverse)));
+  };
+  std::array<float, kForestLabels> sum{};
+  for (const DecisionTree& tree : forest.trees()) {
+    int index = 0;
+    while (tree.nodes[index].left >= 0) {
+      const ForestNode& node = tree.nodes[index];
+      index = probe(node.u) - probe(node.v) < node.threshold ? node.left : node.left + 1;
+    }
+    const auto& leaf = tree.leaves[tree.nodes[index].leaf];
+    for (int l = 0; l < kForestLabels; ++l) sum[l] += leaf[l] / forest.trees().size();
+  }
+  return sum;
+}
+
+TEST(DecisionForestTest, InferenceWalksTheTreesAsDocumented) {
+  ForestTrainingConfig config = SmallConfig(2);
+  config.unary_fraction = 0.3f;
+  DecisionForest forest(config);
+  const std::vector<ForestImage> images = TrainingScenes();
+  for (int tree = 0; tree < 3; ++tree) {
+    forest.AddTree(DecisionForest::TrainTree(images, config, tree));
+  }
+  int unary = 0, inner = 0;
+  for (const DecisionTree& tree : forest.trees()) {
+    for (const ForestNode& node : tree.nodes) {
+      if (node.left < 0) continue;
+      ++inner;
+      unary += node.v[0] == 0 && node.v[1] == 0 ? 1 : 0;
+    }
+  }
+  // Both kinds of candidates win splits.
+  EXPECT_GT(unary, 0);
+  EXPECT_LT(unary, inner);
+  const ForestImage scene = Scene(410, 150, 140);
+  int compared = 0;
+  for (int y = 0; y < scene.depth.rows; y += 2) {
+    for (int x = 0; x < scene.depth.cols; x += 2) {
+      if (scene.depth.at<std::uint16_t>(y, x) == 0) continue;
+      ASSERT_EQ(forest.Distribution(scene.depth, x, y),
+                ReferenceDistribution(forest, scene.depth, x, y))
+          << x << "," << y;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 200);
+  EXPECT_GT(forest.MemoryBytes(), forest.Serialize().size());
+}
+
 TEST(DecisionForestTest, ModelFilesRoundTripAndDamageIsRefused) {
   DecisionForest forest(SmallConfig(1));
   const std::vector<ForestImage> images = TrainingScenes();

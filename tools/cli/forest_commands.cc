@@ -2,6 +2,8 @@
 // (tracker/decision_forest.h) trained on a finalized dataset (sim/DATASET.md), one tree
 // per job if wanted, merged, and evaluated per pixel.
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
+#include <thread>
 
 #include "sim/input_error.h"
 #include "sim/preview.h"
@@ -71,6 +74,58 @@ void WriteForest(const tracker::DecisionForest& forest, const fs::path& file) {
   WriteTextFileAtomically(file, forest.Serialize());
 }
 
+// confusion[truth][predicted] over the foreground pixels (depth in the working volume).
+using Confusion = std::vector<std::vector<long>>;
+
+Confusion Count(const tracker::DecisionForest& forest,
+                const std::vector<tracker::ForestImage>& items,
+                const std::vector<cv::Mat>& predicted) {
+  Confusion confusion(tracker::kForestLabels, std::vector<long>(tracker::kForestLabels, 0));
+  for (size_t i = 0; i < items.size(); ++i) {
+    for (int y = 0; y < predicted[i].rows; ++y) {
+      for (int x = 0; x < predicted[i].cols; ++x) {
+        const int z = items[i].depth.at<std::uint16_t>(y, x);
+        if (z < forest.config().min_depth_mm || z > forest.config().max_depth_mm) continue;
+        ++confusion[items[i].labels.at<std::uint8_t>(y, x)][predicted[i].at<std::uint8_t>(y, x)];
+      }
+    }
+  }
+  return confusion;
+}
+
+void PrintConfusion(const Confusion& confusion, size_t images,
+                    const tracker::ForestTrainingConfig& config) {
+  long hand = 0, hand_right = 0, all = 0, all_right = 0;
+  for (int truth = 0; truth < tracker::kForestLabels; ++truth) {
+    for (int guess = 0; guess < tracker::kForestLabels; ++guess) {
+      const long count = confusion[truth][guess];
+      all += count;
+      all_right += truth == guess ? count : 0;
+      hand += truth > 0 ? count : 0;
+      hand_right += truth > 0 && truth == guess ? count : 0;
+    }
+  }
+  const auto percent = [](long part, long whole) { return whole > 0 ? 100.0 * part / whole : 0.0; };
+  std::printf(
+      "eval-forest: %zu images, %ld foreground pixels (depth %.0f-%.0f mm), %ld of them hand "
+      "(truth 1-12)\n",
+      images, all, config.min_depth_mm, config.max_depth_mm, hand);
+  std::printf("eval-forest: hand-part accuracy (truth 1-12) %.2f%%\n", percent(hand_right, hand));
+  std::printf("eval-forest: foreground accuracy (truth 0-12) %.2f%%\n", percent(all_right, all));
+  std::printf(
+      "confusion (rows: truth 0-12, columns: predicted 0-12), %% of the row; (pixels in the "
+      "row):\n    |");
+  for (int guess = 0; guess < tracker::kForestLabels; ++guess) std::printf(" %5d", guess);
+  std::printf("\n");
+  for (int truth = 0; truth < tracker::kForestLabels; ++truth) {
+    long row = 0;
+    for (long count : confusion[truth]) row += count;
+    std::printf("%3d |", truth);
+    for (long count : confusion[truth]) std::printf(" %5.1f", percent(count, row));
+    std::printf("  (%ld)\n", row);
+  }
+}
+
 }  // namespace
 
 Command AddTrainForestCommand(CLI::App& parent) {
@@ -112,26 +167,43 @@ Command AddTrainForestCommand(CLI::App& parent) {
   app->add_option("--min-samples-per-leaf", options->config.min_samples_per_leaf)
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
+  app->add_option("--max-offset", options->config.max_offset, "Offset range, pixel-mm per axis")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0f, 1e6f));
+  app->add_option("--hand-fraction", options->config.hand_fraction,
+                  "Share of each image's pixels drawn from its hand pixels (label != 0)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 1.0f));
+  app->add_option("--unary-fraction", options->config.unary_fraction,
+                  "Share of candidates comparing one probe with the pixel's own depth")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 1.0f));
   app->add_option("--seed", options->config.seed)->capture_default_str();
   app->add_option("--threads", options->config.threads)
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
-  return {
-      app, [options] {
-        const std::vector<tracker::ForestImage> items = LoadItems(options->data, options->images);
-        tracker::DecisionForest forest(options->config);
-        const int first = options->tree >= 0 ? options->tree : 0;
-        const int last = options->tree >= 0 ? options->tree + 1 : options->trees;
-        for (int tree = first; tree < last; ++tree) {
-          forest.AddTree(tracker::DecisionForest::TrainTree(items, options->config, tree));
-          std::printf("train-forest: tree %d: %zu nodes, %zu leaves\n", tree,
-                      forest.trees().back().nodes.size(), forest.trees().back().leaves.size());
-        }
-        WriteForest(forest, options->out);
-        std::printf("train-forest: %d tree(s) on %zu images into %s (%zu bytes)\n", last - first,
-                    items.size(), options->out.c_str(), forest.Serialize().size());
-        return kExitOk;
-      }};
+  return {app, [options] {
+            const std::vector<tracker::ForestImage> items =
+                LoadItems(options->data, options->images);
+            const auto start = std::chrono::steady_clock::now();
+            tracker::DecisionForest forest(options->config);
+            const int first = options->tree >= 0 ? options->tree : 0;
+            const int last = options->tree >= 0 ? options->tree + 1 : options->trees;
+            for (int tree = first; tree < last; ++tree) {
+              forest.AddTree(tracker::DecisionForest::TrainTree(items, options->config, tree));
+              std::printf("train-forest: tree %d: %zu nodes, %zu leaves\n", tree,
+                          forest.trees().back().nodes.size(), forest.trees().back().leaves.size());
+            }
+            const double seconds =
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            WriteForest(forest, options->out);
+            std::printf(
+                "train-forest: %d tree(s) on %zu images in %.1f s into %s (%zu bytes; %zu bytes "
+                "in memory)\n",
+                last - first, items.size(), seconds, options->out.c_str(),
+                forest.Serialize().size(), forest.MemoryBytes());
+            return kExitOk;
+          }};
 }
 
 Command AddMergeForestCommand(CLI::App& parent) {
@@ -177,66 +249,50 @@ Command AddEvalForestCommand(CLI::App& parent) {
   struct Options {
     std::string model, data, overlays;
     int images = 0;
+    int threads = 2;
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
       "eval-forest",
-      "Per-pixel accuracy and the confusion matrix of a forest on a dataset's foreground "
-      "pixels (depth in the working volume); label overlays of the first items with "
-      "--overlays DIR");
+      "Per-pixel accuracy of a forest on a dataset: over hand pixels (truth 1-12) and over "
+      "all foreground pixels (depth in the working volume, truth 0-12), and the confusion "
+      "matrix; label overlays of the first items with --overlays DIR");
   app->add_option("--model", options->model, "Model file")->required();
   app->add_option("--data", options->data, "Finalized dataset directory")->required();
   app->add_option("--images", options->images, "Use the first N items (default all)")
       ->check(CLI::Range(1, 100000000));
+  app->add_option("--threads", options->threads, "Items classified at once")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   app->add_option("--overlays", options->overlays, "Write label-overlay PNGs of 4 items here");
   return {app, [options] {
             const tracker::DecisionForest forest = ReadForest(options->model);
             const std::vector<tracker::ForestImage> items =
                 LoadItems(options->data, options->images);
-            std::vector<std::vector<long>> confusion(tracker::kForestLabels,
-                                                     std::vector<long>(tracker::kForestLabels, 0));
-            long right = 0, total = 0;
-            for (size_t i = 0; i < items.size(); ++i) {
-              const cv::Mat predicted = forest.Classify(items[i].depth);
-              for (int y = 0; y < predicted.rows; ++y) {
-                for (int x = 0; x < predicted.cols; ++x) {
-                  const int z = items[i].depth.at<std::uint16_t>(y, x);
-                  if (z < forest.config().min_depth_mm || z > forest.config().max_depth_mm) {
-                    continue;
-                  }
-                  const int truth = items[i].labels.at<std::uint8_t>(y, x);
-                  const int guess = predicted.at<std::uint8_t>(y, x);
-                  ++confusion[truth][guess];
-                  ++total;
-                  right += truth == guess ? 1 : 0;
-                }
+            std::vector<cv::Mat> predicted(items.size());
+            std::atomic<size_t> next{0};
+            const auto worker = [&] {
+              for (size_t i = next++; i < items.size(); i = next++) {
+                predicted[i] = forest.Classify(items[i].depth);
               }
-              if (!options->overlays.empty() && i < 4) {
-                fs::create_directories(options->overlays);
-                cv::Mat colours, truth_colours, both;
-                cv::applyColorMap(predicted * 20, colours, cv::COLORMAP_JET);
-                colours.setTo(0, predicted == 0);
-                cv::applyColorMap(items[i].labels * 20, truth_colours, cv::COLORMAP_JET);
-                truth_colours.setTo(0, items[i].labels == 0);
-                cv::hconcat(truth_colours, colours, both);
-                char name[64];
-                std::snprintf(name, sizeof name, "overlay_%02zu.png", i);
-                cv::imwrite((fs::path(options->overlays) / name).string(), both);
-              }
-            }
-            std::printf(
-                "eval-forest: %zu images, %ld foreground pixels, per-pixel accuracy "
-                "%.2f%%\nconfusion (rows: truth 0-12, columns: predicted), %% of the "
-                "row:\n",
-                items.size(), total, total > 0 ? 100.0 * right / total : 0.0);
-            for (int truth = 0; truth < tracker::kForestLabels; ++truth) {
-              long row = 0;
-              for (long count : confusion[truth]) row += count;
-              std::printf("%3d |", truth);
-              for (long count : confusion[truth]) {
-                std::printf(" %5.1f", row > 0 ? 100.0 * count / row : 0.0);
-              }
-              std::printf("  (%ld)\n", row);
+            };
+            std::vector<std::thread> pool;
+            for (int t = 1; t < options->threads; ++t) pool.emplace_back(worker);
+            worker();
+            for (std::thread& thread : pool) thread.join();
+            const Confusion confusion = Count(forest, items, predicted);
+            PrintConfusion(confusion, items.size(), forest.config());
+            for (size_t i = 0; i < items.size() && !options->overlays.empty() && i < 4; ++i) {
+              fs::create_directories(options->overlays);
+              cv::Mat colours, truth_colours, both;
+              cv::applyColorMap(predicted[i] * 20, colours, cv::COLORMAP_JET);
+              colours.setTo(0, predicted[i] == 0);
+              cv::applyColorMap(items[i].labels * 20, truth_colours, cv::COLORMAP_JET);
+              truth_colours.setTo(0, items[i].labels == 0);
+              cv::hconcat(truth_colours, colours, both);
+              char name[64];
+              std::snprintf(name, sizeof name, "overlay_%02zu.png", i);
+              cv::imwrite((fs::path(options->overlays) / name).string(), both);
             }
             return kExitOk;
           }};

@@ -47,7 +47,8 @@ TEST(ForestCommandsTest, TreesTrainedApartMergeIntoTheForestTrainedAtOnce) {
   result = Handloop("eval-forest --model " + (dir / "merged.model").string() + data +
                     " --overlays " + (dir / "overlays").string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
-  EXPECT_THAT(result.output, HasSubstr("per-pixel accuracy"));
+  EXPECT_THAT(result.output, HasSubstr("hand-part accuracy (truth 1-12)"));
+  EXPECT_THAT(result.output, HasSubstr("foreground accuracy (truth 0-12)"));
   EXPECT_THAT(result.output, HasSubstr("confusion"));
   EXPECT_TRUE(fs::is_regular_file(dir / "overlays" / "overlay_00.png"));
 

@@ -1,0 +1,53 @@
+// The decision forest's depth feature (decision_forest.h), one definition for training
+// and inference so both compute bit for bit the same responses.
+#ifndef HANDLOOP_TRACKER_INTERNAL_FOREST_FEATURE_H_
+#define HANDLOOP_TRACKER_INTERNAL_FOREST_FEATURE_H_
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <opencv2/core.hpp>
+
+namespace handloop::tracker::internal {
+
+// A CV_16UC1 depth image (mm) seen through the working volume [min_mm, max_mm]: a
+// pixel outside the image, without a measurement or outside the volume reads
+// `background`.
+struct DepthView {
+  const std::uint16_t* data = nullptr;
+  std::ptrdiff_t step = 0;  // elements per row
+  int cols = 0, rows = 0;
+  float min_mm = 0, max_mm = 0, background = 0;
+
+  DepthView(const cv::Mat& depth, float min, float max, float bg)
+      : data(depth.ptr<std::uint16_t>()),
+        step(static_cast<std::ptrdiff_t>(depth.step1())),
+        cols(depth.cols),
+        rows(depth.rows),
+        min_mm(min),
+        max_mm(max),
+        background(bg) {}
+
+  float At(int x, int y) const {
+    if (static_cast<unsigned>(x) >= static_cast<unsigned>(cols) ||
+        static_cast<unsigned>(y) >= static_cast<unsigned>(rows)) {
+      return background;
+    }
+    const float z = data[y * step + x];
+    return z < min_mm || z > max_mm ? background : z;
+  }
+
+  // f = D(x + round(u / d)) - D(x + round(v / d)), d = D(x) given as `inverse` = 1 / d
+  // (rounding to nearest, ties to even: the default floating-point mode).
+  float Feature(int x, int y, float inverse, const float u[2], const float v[2]) const {
+    const float a = At(x + static_cast<int>(std::lrint(u[0] * inverse)),
+                       y + static_cast<int>(std::lrint(u[1] * inverse)));
+    const float b = At(x + static_cast<int>(std::lrint(v[0] * inverse)),
+                       y + static_cast<int>(std::lrint(v[1] * inverse)));
+    return a - b;
+  }
+};
+
+}  // namespace handloop::tracker::internal
+
+#endif  // HANDLOOP_TRACKER_INTERNAL_FOREST_FEATURE_H_
