@@ -72,8 +72,9 @@ std::uint8_t DecisionForest::LabelAt(const internal::DepthView& view, int x, int
 // Label() of `count` pixels. Foreground pixels walk each tree kLanes at a time, one
 // node of each in turn: their memory reads overlap instead of waiting one on another
 // (the walk is latency-bound). Each pixel's arithmetic is Accumulate()'s.
-void DecisionForest::LabelBatch(const internal::DepthView& view, const cv::Point* pixels,
-                                size_t count, std::uint8_t* labels) const {
+template <typename DepthT>
+void DecisionForest::LabelBatch(const DepthT& view, const cv::Point* pixels, size_t count,
+                                std::uint8_t* labels) const {
   constexpr int kLanes = 8;
   size_t i = 0;
   while (i < count) {
@@ -140,11 +141,24 @@ std::uint8_t DecisionForest::Label(const cv::Mat& depth, int x, int y) const {
 void DecisionForest::Labels(const cv::Mat& depth, const std::vector<cv::Point>& pixels,
                             std::vector<std::uint8_t>* labels) const {
   labels->resize(pixels.size());
-  LabelBatch(View(depth), pixels.data(), pixels.size(), labels->data());
+  const cv::Mat clean = Cleaned(depth);
+  LabelBatch(internal::CleanDepthView(clean, 0, 0, kForestBackgroundMm), pixels.data(),
+             pixels.size(), labels->data());
+}
+
+cv::Mat DecisionForest::Cleaned(const cv::Mat& depth) const {
+  const internal::DepthView view = View(depth);
+  cv::Mat clean(depth.size(), CV_16UC1);
+  for (int y = 0; y < depth.rows; ++y) {
+    auto* row = clean.ptr<std::uint16_t>(y);
+    for (int x = 0; x < depth.cols; ++x) row[x] = static_cast<std::uint16_t>(view.At(x, y));
+  }
+  return clean;
 }
 
 cv::Mat DecisionForest::Classify(const cv::Mat& depth) const {
-  const internal::DepthView view = View(depth);
+  const cv::Mat clean = Cleaned(depth);
+  const internal::CleanDepthView view(clean, 0, 0, kForestBackgroundMm);
   cv::Mat labels(depth.size(), CV_8UC1, cv::Scalar(0));
   if (trees_.empty()) return labels;
   std::vector<cv::Point> pixels;

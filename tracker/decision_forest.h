@@ -6,7 +6,7 @@
 //   f(x) = D(x + u / d(x)) - D(x + v / d(x)),
 // d(x) the depth at x in mm, D(p) the depth at p or kForestBackgroundMm when p is
 // outside the image, has no measurement or lies outside the working volume; u / d(x)
-// is computed as u * (1 / d(x)) and rounded to the nearest pixel, ties to even
+// is computed as u * (1 / d(x)) and rounded to the nearest pixel, halves away from zero
 // (tracker/internal/forest_feature.h, shared by training and inference). A node sends a
 // pixel left when f < threshold. tracker/FOREST.md has the training, the file format
 // and the default forest.
@@ -21,7 +21,9 @@
 
 namespace handloop::tracker {
 namespace internal {
-struct DepthView;
+template <bool kVolume>
+struct BasicDepthView;
+using DepthView = BasicDepthView<true>;
 }  // namespace internal
 
 inline constexpr int kForestLabels = 13;  // 0 = not hand, 1-12 the parts (DESIGN.md)
@@ -106,8 +108,11 @@ class DecisionForest {
   internal::DepthView View(const cv::Mat& depth) const;
   void Accumulate(const internal::DepthView& view, int x, int y, float inverse, float* sum) const;
   std::uint8_t LabelAt(const internal::DepthView& view, int x, int y) const;
-  void LabelBatch(const internal::DepthView& view, const cv::Point* pixels, size_t count,
+  template <typename DepthT>
+  void LabelBatch(const DepthT& view, const cv::Point* pixels, size_t count,
                   std::uint8_t* labels) const;
+  // depth with every pixel outside the working volume set to kForestBackgroundMm.
+  cv::Mat Cleaned(const cv::Mat& depth) const;
 
   ForestTrainingConfig config_;
   std::vector<DecisionTree> trees_;

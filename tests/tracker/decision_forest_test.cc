@@ -174,8 +174,8 @@ std::array<float, kForestLabels> ReferenceDistribution(const DecisionForest& for
   };
   const float inverse = 1.0f / at(x, y);
   const auto probe = [&](const float o[2]) {
-    return at(x + static_cast<int>(std::nearbyint(o[0] * inverse)),
-              y + static_cast<int>(std::nearbyint(o[1] * inverse)));
+    const auto round = [](float t) { return static_cast<int>(t + std::copysign(0.5f, t)); };
+    return at(x + round(o[0] * inverse), y + round(o[1] * inverse));
   };
   std::array<float, kForestLabels> sum{};
   for (const DecisionTree& tree : forest.trees()) {
@@ -211,8 +211,8 @@ TEST(DecisionForestTest, InferenceWalksTheTreesAsDocumented) {
   EXPECT_LT(unary, inner);
   const ForestImage scene = Scene(410, 150, 140);
   int compared = 0;
-  for (int y = 0; y < scene.depth.rows; y += 2) {
-    for (int x = 0; x < scene.depth.cols; x += 2) {
+  for (int y = 0; y < scene.depth.rows; ++y) {
+    for (int x = 0; x < scene.depth.cols; ++x) {
       if (scene.depth.at<std::uint16_t>(y, x) == 0) continue;
       ASSERT_EQ(forest.Distribution(scene.depth, x, y),
                 ReferenceDistribution(forest, scene.depth, x, y))
@@ -220,7 +220,7 @@ TEST(DecisionForestTest, InferenceWalksTheTreesAsDocumented) {
       ++compared;
     }
   }
-  EXPECT_GT(compared, 200);
+  EXPECT_GT(compared, 500);  // every pixel of the bar and the disc
   EXPECT_GT(forest.MemoryBytes(), forest.Serialize().size());
 }
 

@@ -193,6 +193,7 @@ Command AddTrainForestCommand(CLI::App& parent) {
               forest.AddTree(tracker::DecisionForest::TrainTree(items, options->config, tree));
               std::printf("train-forest: tree %d: %zu nodes, %zu leaves\n", tree,
                           forest.trees().back().nodes.size(), forest.trees().back().leaves.size());
+              std::fflush(stdout);  // progress in a log file too
             }
             const double seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

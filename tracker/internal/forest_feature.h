@@ -12,14 +12,17 @@ namespace handloop::tracker::internal {
 
 // A CV_16UC1 depth image (mm) seen through the working volume [min_mm, max_mm]: a
 // pixel outside the image, without a measurement or outside the volume reads
-// `background`.
-struct DepthView {
+// `background`. Without kVolume the image is taken as cleaned already (every such pixel
+// holds `background`, DecisionForest's batch calls make one a frame) and only the image
+// bounds are checked: the same responses with two comparisons fewer a probe.
+template <bool kVolume>
+struct BasicDepthView {
   const std::uint16_t* data = nullptr;
   std::ptrdiff_t step = 0;  // elements per row
   int cols = 0, rows = 0;
   float min_mm = 0, max_mm = 0, background = 0;
 
-  DepthView(const cv::Mat& depth, float min, float max, float bg)
+  BasicDepthView(const cv::Mat& depth, float min, float max, float bg)
       : data(depth.ptr<std::uint16_t>()),
         step(static_cast<std::ptrdiff_t>(depth.step1())),
         cols(depth.cols),
@@ -34,19 +37,24 @@ struct DepthView {
       return background;
     }
     const float z = data[y * step + x];
-    return z < min_mm || z > max_mm ? background : z;
+    if constexpr (kVolume) return z < min_mm || z > max_mm ? background : z;
+    return z;
   }
 
-  // f = D(x + round(u / d)) - D(x + round(v / d)), d = D(x) given as `inverse` = 1 / d
-  // (rounding to nearest, ties to even: the default floating-point mode).
+  // Rounds to the nearest pixel, halves away from zero: trunc(t + copysign(0.5, t)) in
+  // float (inline; std::lrint is a libm call unless -fno-math-errno, 4 a node).
+  static int Round(float t) { return static_cast<int>(t + std::copysign(0.5f, t)); }
+
+  // f = D(x + Round(u / d)) - D(x + Round(v / d)), d = D(x) given as `inverse` = 1 / d.
   float Feature(int x, int y, float inverse, const float u[2], const float v[2]) const {
-    const float a = At(x + static_cast<int>(std::lrint(u[0] * inverse)),
-                       y + static_cast<int>(std::lrint(u[1] * inverse)));
-    const float b = At(x + static_cast<int>(std::lrint(v[0] * inverse)),
-                       y + static_cast<int>(std::lrint(v[1] * inverse)));
+    const float a = At(x + Round(u[0] * inverse), y + Round(u[1] * inverse));
+    const float b = At(x + Round(v[0] * inverse), y + Round(v[1] * inverse));
     return a - b;
   }
 };
+
+using DepthView = BasicDepthView<true>;
+using CleanDepthView = BasicDepthView<false>;
 
 }  // namespace handloop::tracker::internal
 
