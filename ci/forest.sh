@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Trains the default part-label decision forest into BUILD/models/default.forest
 # (tracker/FOREST.md), unless it is there already for the same inputs. Usage:
-#   ci/forest.sh [BUILD_DIR] [--eval] [--force]
+#   ci/forest.sh [BUILD_DIR] [--eval] [--force] [--print-stamp]
 # BUILD_DIR (default build) holds tools/handloop. The inputs are the dataset config
 # scenarios/forest/train.yaml, the settings scenarios/forest/default.conf, the model
 # format version and the training sources; their hash is the stamp
@@ -11,10 +11,11 @@
 # written to temporary names and renamed; on failure both are left as they were.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build=build eval=0 force=0
+build=build eval=0 force=0 print_stamp=0
 for arg in "$@"; do
   case "$arg" in
     --eval) eval=1 ;;
+    --print-stamp) print_stamp=1 ;;
     --force) force=1 ;;
     -*) echo "ci/forest.sh: unknown option '$arg'" >&2; exit 2 ;;
     *) build=$arg ;;
@@ -40,6 +41,10 @@ if [ -z "$version" ]; then
 fi
 stamp=$( (echo "format $version"; cat scenarios/forest/train.yaml "$conf" \
   tracker/decision_forest_training.cc tracker/internal/forest_feature.h) | sha256sum | cut -d' ' -f1)
+if [ "$print_stamp" = 1 ]; then
+  echo "$stamp"
+  exit 0
+fi
 
 fail() {
   echo "ci/forest.sh: $1 failed; the log is $2 (the default forest is unchanged)" >&2

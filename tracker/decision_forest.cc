@@ -75,7 +75,7 @@ std::uint8_t DecisionForest::LabelAt(const internal::DepthView& view, int x, int
 template <typename DepthT>
 void DecisionForest::LabelBatch(const DepthT& view, const cv::Point* pixels, size_t count,
                                 std::uint8_t* labels) const {
-  constexpr int kLanes = 8;
+  constexpr int kLanes = 16;
   size_t i = 0;
   while (i < count) {
     int xs[kLanes], ys[kLanes], slot[kLanes];

@@ -7,6 +7,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <opencv2/core.hpp>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace handloop::tracker::internal {
 
@@ -45,8 +48,20 @@ struct BasicDepthView {
   // float (inline; std::lrint is a libm call unless -fno-math-errno, 4 a node).
   static int Round(float t) { return static_cast<int>(t + std::copysign(0.5f, t)); }
 
-  // f = D(x + Round(u / d)) - D(x + Round(v / d)), d = D(x) given as `inverse` = 1 / d.
+  // f = D(x + Round(u / d)) - D(x + Round(v / d)), d = D(x) given as `inverse` = 1 / d;
+  // u, v adjacent (u[0], u[1], v[0], v[1]): with SSE2 the four roundings are one
+  // vector of the same IEEE operations, so the same responses.
   float Feature(int x, int y, float inverse, const float u[2], const float v[2]) const {
+#if defined(__SSE2__)
+    if (v == u + 2) {
+      const __m128 t = _mm_mul_ps(_mm_loadu_ps(u), _mm_set1_ps(inverse));
+      const __m128 half =
+          _mm_or_ps(_mm_and_ps(t, _mm_set1_ps(-0.0f)), _mm_set1_ps(0.5f));  // copysign
+      alignas(16) std::int32_t o[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(o), _mm_cvttps_epi32(_mm_add_ps(t, half)));
+      return At(x + o[0], y + o[1]) - At(x + o[2], y + o[3]);
+    }
+#endif
     const float a = At(x + Round(u[0] * inverse), y + Round(u[1] * inverse));
     const float b = At(x + Round(v[0] * inverse), y + Round(v[1] * inverse));
     return a - b;
