@@ -27,7 +27,7 @@ if [ ! -x "$handloop" ]; then
   echo "ci/forest.sh: no $handloop (build first: ci/build.sh)" >&2
   exit 2
 fi
-# shellcheck source=../scenarios/forest/default.conf
+# shellcheck source=/dev/null
 source "$conf"
 threads=$(nproc)
 models=$build/models

@@ -60,7 +60,7 @@ const cv::Mat& Frame() {
     for (std::uint64_t index = 0; index < 8; ++index) {
       sim::DatasetItem item;
       worker.Make(index, &item);
-      const int pixels = cv::countNonZero(item.depth >= 150 & item.depth <= 600);
+      const int pixels = cv::countNonZero((item.depth >= 150) & (item.depth <= 600));
       if (pixels > most) most = pixels, best = item.depth.clone();
     }
     return best;
