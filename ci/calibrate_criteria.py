@@ -27,7 +27,7 @@ def criteria_block(metrics, date):
     pairs = metrics["counters_per_frame_mean"]["gaussian_pairs"]
     p95 = metrics.get("tracker_ms_p95") or 0.0
     lines = [
-        "# Set from what the depth-only tracker (paper energy, 2 particles, 10 iterations)",
+        "# Set from what the default tracker (late fusion, 3 particles, 10 iterations)",
         f"# measured on {date} with a small margin, so a regression fails: tip error mean",
         f"# {tip:.2f} mm, {pct:.1f}% of frames under 20 mm, {lost:.0f} frames lost, "
         f"{pairs:.0f} pairs per frame.",
@@ -50,7 +50,7 @@ def main():
         sys.exit(f"{sys.argv[1]}: a deterministic run is needed (mode {report.get('mode')})")
     by_name = {s["name"]: s for s in report["scenarios"]}
     date = datetime.date.today().isoformat()
-    pattern = re.compile(r"# Set from what the depth-only tracker.*\n(?:#.*\n)*criteria:\n(?:  .*\n)*")
+    pattern = re.compile(r"# Set from what the (?:depth-only|default) tracker.*\n(?:#.*\n)*criteria:\n(?:  .*\n)*")
     changed = 0
     for path in sorted(pathlib.Path(sys.argv[2]).glob("*.yaml")):
         text = path.read_text()

@@ -21,13 +21,13 @@ motion:
     - {t: 2.2, pose: open, position_mm: [30, 70, 380]}
     - {t: 3.2, pose: tiger_grasp, position_mm: [20, 65, 385]}
     - {t: 3.9, pose: relaxed}
-# Set from what the depth-only tracker (paper energy, 2 particles, 10 iterations)
+# Set from what the default tracker (late fusion, 3 particles, 10 iterations)
 # measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 15.83 mm, 77.9% of frames under 20 mm, 0 frames lost, 192460 pairs per frame.
+# 15.83 mm, 77.9% of frames under 20 mm, 0 frames lost, 346031 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 18.0}
   pct_frames_tip_error_below_mm.20: {min: 72.9}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 221330}
+  counters_per_frame_mean.gaussian_pairs: {max: 397936}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

@@ -26,13 +26,13 @@ motion:
     - {t: 2.4, pose: open}
     - {t: 2.62, pose: fist}
     - {t: 2.84, pose: open}
-# Set from what the depth-only tracker (paper energy, 2 particles, 10 iterations)
+# Set from what the default tracker (late fusion, 3 particles, 10 iterations)
 # measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 30.64 mm, 15.6% of frames under 20 mm, 0 frames lost, 193660 pairs per frame.
+# 30.64 mm, 15.6% of frames under 20 mm, 0 frames lost, 356528 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 34.2}
   pct_frames_tip_error_below_mm.20: {min: 10.5}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 222709}
+  counters_per_frame_mean.gaussian_pairs: {max: 410008}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

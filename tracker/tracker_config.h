@@ -22,7 +22,9 @@ struct ParticleConfig {
   // Theta^{t-2}) per DOF. Particle 0 uses alpha = alpha_mean for every DOF; the others
   // draw alpha_ij from N(alpha_mean, alpha_sigma^2), a pure function of (seed, frame,
   // particle, DOF).
-  int count = 2;
+  // 3: with late fusion (the default) two depth-only particles and one guided; the
+  // paper found 2-3 sufficient. Depth-only runs in the suite's history used 2.
+  int count = 3;
   double alpha_mean = 1.0;
   double alpha_sigma = 0.5;
   std::uint64_t seed = 1;
@@ -82,10 +84,13 @@ struct DetectionConfig {
   // the paper, tracker/README.md "Late fusion"): the label factor's wide depth support
   // (2 R_i) leaves its pose off the surface in depth, which the depth-only winner
   // test would always hold against it.
-  int guided_refine_iterations = 0;
+  // 5: measured on the suite with the default forest (tracker/README.md, "Late fusion").
+  int guided_refine_iterations = 5;
   // Initialization and recovery also try every start orientation on the
   // detection-guided energy (scored, like the particles, by the depth-only energy).
-  bool guide_initialization = true;
+  // Off by default: with the default forest it picked worse starts on the suite
+  // (tracker/README.md, "Late fusion").
+  bool guide_initialization = false;
 };
 
 struct TrackerConfig {

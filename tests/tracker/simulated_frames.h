@@ -39,10 +39,11 @@ inline Pose TrackerPose(const sim::HandPose& pose) {
   return result;
 }
 
-// The depth-only tracker's config: tests of the depth-only tracker need no forest.
+// The depth-only tracker's config (2 particles): tests of it need no forest.
 inline TrackerConfig DepthOnlyConfig() {
   TrackerConfig config;
   config.detection.mode = TrackerMode::kDepthOnly;
+  config.particles.count = 2;
   return config;
 }
 

@@ -24,7 +24,9 @@ TEST(TrackerConfigTest, DefaultsAreValidAndThePapers) {
   EXPECT_EQ(config.weights.limits, 0.2);
   EXPECT_EQ(config.weights.smoothness, 1.0);
   EXPECT_EQ(config.optimizer.iterations, 10);
-  EXPECT_EQ(config.particles.count, 2);
+  EXPECT_EQ(config.particles.count, 3);  // late fusion: 2 depth-only, 1 guided
+  EXPECT_EQ(config.detection.mode, TrackerMode::kLateFusion);
+  EXPECT_EQ(config.detection.radius_of_influence_mm, 200.0);
   EXPECT_EQ(config.depth.max_depth_range_mm, 20.0);
 }
 

@@ -29,12 +29,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Figure 6's variants: the terms (E_sim alone or all) by the fusion.
+// Figure 6's variants: the terms (E_sim alone or all) by the fusion; depth-only with 2
+// particles as in the paper, late fusion with the default 3 (2 depth-only, 1 guided).
 const std::vector<std::pair<std::string, std::vector<std::string>>>& TermVariants() {
   static const std::vector<std::pair<std::string, std::vector<std::string>>> variants = {
       {"depth-only, E_sim only",
-       {"mode=depth_only", "weight_collision=0", "weight_limits=0", "weight_smoothness=0"}},
-      {"depth-only, all terms", {"mode=depth_only"}},
+       {"mode=depth_only", "particles=2", "weight_collision=0", "weight_limits=0",
+        "weight_smoothness=0"}},
+      {"depth-only, all terms", {"mode=depth_only", "particles=2"}},
       {"late fusion, E_sim only", {"weight_collision=0", "weight_limits=0", "weight_smoothness=0"}},
       {"late fusion, all terms", {}},
   };
