@@ -5,6 +5,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "sim/hand_rig.h"
 #include "sim/mesh_generator.h"
@@ -45,6 +46,32 @@ inline TrackerConfig DepthOnlyConfig() {
   config.detection.mode = TrackerMode::kDepthOnly;
   config.particles.count = 2;
   return config;
+}
+
+struct FrameSequence {
+  std::vector<cv::Mat> depth;
+  std::vector<std::array<Eigen::Vector3d, sim::kNumKeypoints>> truth;
+};
+
+// frames frames of a motion from pose `from` to pose `to` (each DOF linearly),
+// rendered through the senz3d model at 60 fps.
+inline FrameSequence Interpolated(const sim::SceneState& from, const sim::SceneState& to,
+                                  int frames, std::uint64_t seed = 5) {
+  sim::SimulatedCamera camera(DefaultRig(), sim::CameraIntrinsics(),
+                              sim::LoadSensorProfile("senz3d").parameters, seed);
+  FrameSequence sequence;
+  for (int i = 0; i < frames; ++i) {
+    const double t = frames > 1 ? static_cast<double>(i) / (frames - 1) : 0.0;
+    sim::SceneState scene = from;
+    for (int dof = 0; dof < kNumDofs; ++dof) {
+      scene.hand_pose.dofs[dof] = (1 - t) * from.hand_pose.dofs[dof] + t * to.hand_pose.dofs[dof];
+    }
+    sim::CapturedFrame frame;
+    camera.Capture(scene, i, i / 60.0, &frame);
+    sequence.depth.push_back(frame.sensor.depth.clone());
+    sequence.truth.push_back(frame.truth.keypoints_camera);
+  }
+  return sequence;
 }
 
 inline double MeanFingertipError(const std::array<Eigen::Vector3d, kNumKeypoints>& estimate,

@@ -19,33 +19,9 @@ namespace {
 
 using ::testing::HasSubstr;
 
-struct Sequence {
-  std::vector<cv::Mat> depth;
-  std::vector<std::array<Eigen::Vector3d, sim::kNumKeypoints>> truth;
-};
-
-// From `from` to `to` (each DOF linearly) in `frames` frames at 60 fps, senz3d.
-Sequence Interpolated(const sim::SceneState& from, const sim::SceneState& to, int frames) {
-  sim::SimulatedCamera camera(DefaultRig(), sim::CameraIntrinsics(),
-                              sim::LoadSensorProfile("senz3d").parameters, 5);
-  Sequence sequence;
-  for (int i = 0; i < frames; ++i) {
-    const double t = static_cast<double>(i) / (frames - 1);
-    sim::SceneState scene = from;
-    for (int dof = 0; dof < kNumDofs; ++dof) {
-      scene.hand_pose.dofs[dof] = (1 - t) * from.hand_pose.dofs[dof] + t * to.hand_pose.dofs[dof];
-    }
-    sim::CapturedFrame frame;
-    camera.Capture(scene, i, i / 60.0, &frame);
-    sequence.depth.push_back(frame.sensor.depth.clone());
-    sequence.truth.push_back(frame.truth.keypoints_camera);
-  }
-  return sequence;
-}
-
-const Sequence& Motion() {
-  static const Sequence sequence = Interpolated(NamedPoseScene("open", 40, 420, 0.1),
-                                                NamedPoseScene("count_3", 0, 380, -0.4), 24);
+const FrameSequence& Motion() {
+  static const FrameSequence sequence = Interpolated(NamedPoseScene("open", 40, 420, 0.1),
+                                                     NamedPoseScene("count_3", 0, 380, -0.4), 24);
   return sequence;
 }
 

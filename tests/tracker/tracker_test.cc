@@ -14,37 +14,11 @@
 namespace handloop::tracker {
 namespace {
 
-struct Sequence {
-  std::vector<cv::Mat> depth;
-  std::vector<std::array<Eigen::Vector3d, sim::kNumKeypoints>> truth;
-};
-
-// frames frames of a motion from pose `from` to pose `to` (each DOF linearly),
-// rendered through the senz3d model at 60 fps.
-Sequence Interpolated(const sim::SceneState& from, const sim::SceneState& to, int frames,
-                      std::uint64_t seed = 5) {
-  sim::SimulatedCamera camera(DefaultRig(), sim::CameraIntrinsics(),
-                              sim::LoadSensorProfile("senz3d").parameters, seed);
-  Sequence sequence;
-  for (int i = 0; i < frames; ++i) {
-    const double t = frames > 1 ? static_cast<double>(i) / (frames - 1) : 0.0;
-    sim::SceneState scene = from;
-    for (int dof = 0; dof < kNumDofs; ++dof) {
-      scene.hand_pose.dofs[dof] = (1 - t) * from.hand_pose.dofs[dof] + t * to.hand_pose.dofs[dof];
-    }
-    sim::CapturedFrame frame;
-    camera.Capture(scene, i, i / 60.0, &frame);
-    sequence.depth.push_back(frame.sensor.depth.clone());
-    sequence.truth.push_back(frame.truth.keypoints_camera);
-  }
-  return sequence;
-}
-
 TEST(TrackerTest, InitializesFromDepthAlone) {
   const std::vector<std::pair<std::string, double>> cases = {
       {"open", 0.0}, {"relaxed", 0.6}, {"open", -0.8}, {"count_3", 0.3}, {"tiger_grasp", -0.4}};
   for (const auto& [name, roll] : cases) {
-    const Sequence sequence =
+    const FrameSequence sequence =
         Interpolated(NamedPoseScene(name, 30, 380, roll), NamedPoseScene(name, 30, 380, roll), 1);
     Tracker tracker(CameraIntrinsics(), DepthOnlyConfig());
     const TrackResult result = tracker.Track(sequence.depth[0], 0.0);
@@ -62,7 +36,7 @@ TEST(TrackerTest, InitializesFromDepthAlone) {
 TEST(TrackerTest, TracksAMotion) {
   sim::SceneState from = NamedPoseScene("open", 40, 420, 0.1);
   sim::SceneState to = NamedPoseScene("tiger_grasp", -10, 360, -0.3);
-  const Sequence sequence = Interpolated(from, to, 40);
+  const FrameSequence sequence = Interpolated(from, to, 40);
   Tracker tracker(CameraIntrinsics(), DepthOnlyConfig());
   double worst = 0.0, sum = 0.0;
   for (size_t i = 0; i < sequence.depth.size(); ++i) {
@@ -84,10 +58,10 @@ TEST(TrackerTest, TracksAMotion) {
 // speed neither holds the fist (23 and 19 mm), and the anatomical one is slower to
 // open again.
 TEST(TrackerTest, AnatomicalEnergyTracksAFistClosingAndOpening) {
-  const Sequence closing =
+  const FrameSequence closing =
       Interpolated(NamedPoseScene("open", 30, 400, 0.1), NamedPoseScene("fist", 30, 400, 0.1), 60);
-  const Sequence opening = Interpolated(NamedPoseScene("fist", 30, 400, 0.1),
-                                        NamedPoseScene("open", 30, 400, 0.1), 60, 6);
+  const FrameSequence opening = Interpolated(NamedPoseScene("fist", 30, 400, 0.1),
+                                             NamedPoseScene("open", 30, 400, 0.1), 60, 6);
   double mean_error[2] = {0.0, 0.0};
   for (const bool anatomical : {false, true}) {
     TrackerConfig config = DepthOnlyConfig();
@@ -98,7 +72,7 @@ TEST(TrackerTest, AnatomicalEnergyTracksAFistClosingAndOpening) {
     Tracker tracker(CameraIntrinsics(), config);
     double sum = 0.0, worst = 0.0;
     int frames = 0;
-    for (const Sequence* part : {&closing, &opening}) {
+    for (const FrameSequence* part : {&closing, &opening}) {
       for (size_t i = 0; i < part->depth.size(); ++i, ++frames) {
         const TrackResult result = tracker.Track(part->depth[i], frames / 60.0);
         const double error = MeanFingertipError(result.keypoints, part->truth[i]);
@@ -115,8 +89,8 @@ TEST(TrackerTest, AnatomicalEnergyTracksAFistClosingAndOpening) {
 }
 
 TEST(TrackerTest, LosesTheHandWithoutDataAndRecoversWhenItReturns) {
-  const Sequence sequence = Interpolated(NamedPoseScene("open", 20, 400, 0.2),
-                                         NamedPoseScene("relaxed", 30, 390, 0.25), 12);
+  const FrameSequence sequence = Interpolated(NamedPoseScene("open", 20, 400, 0.2),
+                                              NamedPoseScene("relaxed", 30, 390, 0.25), 12);
   const cv::Mat empty_view = cv::Mat::zeros(240, 320, CV_16UC1);
   Tracker tracker(CameraIntrinsics(), DepthOnlyConfig());
   std::vector<TrackingStatus> statuses;
@@ -139,7 +113,7 @@ TEST(TrackerTest, LosesTheHandWithoutDataAndRecoversWhenItReturns) {
 
 TEST(TrackerTest, LowEnergyForLostFramesInARowMeansLost) {
   // A flat board where the hand was: data, but no hand in it.
-  const Sequence sequence =
+  const FrameSequence sequence =
       Interpolated(NamedPoseScene("open", 20, 400), NamedPoseScene("open", 20, 400), 1);
   cv::Mat board = cv::Mat::zeros(240, 320, CV_16UC1);
   board(cv::Rect(100, 60, 120, 120)).setTo(420);
@@ -159,8 +133,8 @@ TEST(TrackerTest, LowEnergyForLostFramesInARowMeansLost) {
 }
 
 TEST(TrackerTest, IdenticalWithOneAndTwoThreads) {
-  const Sequence sequence = Interpolated(NamedPoseScene("open", 40, 420, 0.1),
-                                         NamedPoseScene("count_3", 0, 380, -0.2), 10);
+  const FrameSequence sequence = Interpolated(NamedPoseScene("open", 40, 420, 0.1),
+                                              NamedPoseScene("count_3", 0, 380, -0.2), 10);
   std::vector<TrackResult> results[2];
   for (int threads : {1, 2}) {
     TrackerConfig config = DepthOnlyConfig();

@@ -6,13 +6,11 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <mutex>
 #include <nlohmann/json.hpp>
-#include <thread>
 
 #include "sim/harness_evaluation.h"
 #include "sim/harness_metrics.h"
@@ -20,6 +18,7 @@
 #include "sim/scenario_rig.h"
 #include "tools/adapter/tracker_adapter.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/parallel_runs.h"
 #include "tools/cli/staged_directory.h"
 #include "tools/cli/svg_plot.h"
 #include "tools/cli/text_files.h"
@@ -101,41 +100,23 @@ void RunAll(const std::vector<sim::Scenario>& scenarios,
             const std::vector<std::string>& user_keys, int workers,
             std::vector<AblationRun>* runs) {
   const sim::TrackerFactory factory = adapter::RealTrackerFactory();
-  std::atomic<size_t> next{0};
-  std::atomic<bool> stop{false};
   std::mutex mutex;
-  std::exception_ptr failure;
   size_t done = 0;
   const bool on_terminal = isatty(STDERR_FILENO) != 0;
-  auto work = [&] {
-    while (!stop) {
-      const size_t i = next++;
-      if (i >= runs->size()) return;
-      AblationRun& run = (*runs)[i];
-      try {
-        sim::HarnessOptions options;
-        options.tracker_overrides = user_keys;
-        options.tracker_overrides.insert(options.tracker_overrides.end(), run.keys.begin(),
-                                         run.keys.end());
-        run.result = sim::EvaluateScenario(scenarios[run.scenario], rigs[run.scenario].get(),
-                                           factory, options);
-        run.tip_errors = TipErrors(run.result.run);
-        std::lock_guard<std::mutex> lock(mutex);
-        ++done;
-        if (on_terminal) std::fprintf(stderr, "ablation: %zu / %zu runs\r", done, runs->size());
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
-        stop = true;
-      }
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int i = 1; i < workers; ++i) threads.emplace_back(work);
-  work();
-  for (std::thread& thread : threads) thread.join();
+  RunInParallel(runs->size(), workers, [&](size_t i) {
+    AblationRun& run = (*runs)[i];
+    sim::HarnessOptions options;
+    options.tracker_overrides = user_keys;
+    options.tracker_overrides.insert(options.tracker_overrides.end(), run.keys.begin(),
+                                     run.keys.end());
+    run.result =
+        sim::EvaluateScenario(scenarios[run.scenario], rigs[run.scenario].get(), factory, options);
+    run.tip_errors = TipErrors(run.result.run);
+    std::lock_guard<std::mutex> lock(mutex);
+    ++done;
+    if (on_terminal) std::fprintf(stderr, "ablation: %zu / %zu runs\r", done, runs->size());
+  });
   if (on_terminal) std::fprintf(stderr, "\n");
-  if (failure) std::rethrow_exception(failure);
 }
 
 double Metric(const AblationRun& run, const std::string& name) {

@@ -3,7 +3,6 @@
 // results, ordered by scenario name, go to DIR/report.json, DIR/index.html,
 // DIR/frames/NAME.jsonl and, with --junit, a JUnit XML file.
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,7 +11,6 @@
 #include <map>
 #include <mutex>
 #include <optional>
-#include <thread>
 
 #include "sim/harness_evaluation.h"
 #include "sim/harness_html.h"
@@ -23,6 +21,7 @@
 #include "sim/scenario_rig.h"
 #include "tools/adapter/tracker_adapter.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/parallel_runs.h"
 #include "tools/cli/staged_directory.h"
 #include "tools/cli/text_files.h"
 
@@ -146,37 +145,18 @@ std::vector<sim::ScenarioResult> RunAll(const std::vector<sim::Scenario>& scenar
   std::vector<std::optional<sim::ScenarioResult>> results(scenarios.size());
   rigs->clear();
   rigs->resize(scenarios.size());
-  std::atomic<size_t> next{0};
-  std::atomic<bool> stop{false};
   std::mutex mutex;
   size_t printed = 0;
-  std::exception_ptr failure;
-  auto work = [&] {
-    while (!stop) {
-      const size_t i = next++;
-      if (i >= scenarios.size()) return;
-      try {
-        std::shared_ptr<const sim::HandRig> rig = rig_cache.Get(scenarios[i].hand);
-        sim::ScenarioResult result =
-            sim::EvaluateScenario(scenarios[i], rig.get(), factory, options);
-        (*rigs)[i] = std::move(rig);
-        std::lock_guard<std::mutex> lock(mutex);
-        results[i] = std::move(result);
-        while (printed < results.size() && results[printed]) {
-          std::cout << ScenarioLine(*results[printed++]) << std::endl;
-        }
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!failure) failure = std::current_exception();
-        stop = true;
-      }
+  RunInParallel(scenarios.size(), workers, [&](size_t i) {
+    std::shared_ptr<const sim::HandRig> rig = rig_cache.Get(scenarios[i].hand);
+    sim::ScenarioResult result = sim::EvaluateScenario(scenarios[i], rig.get(), factory, options);
+    (*rigs)[i] = std::move(rig);
+    std::lock_guard<std::mutex> lock(mutex);
+    results[i] = std::move(result);
+    while (printed < results.size() && results[printed]) {
+      std::cout << ScenarioLine(*results[printed++]) << std::endl;
     }
-  };
-  std::vector<std::thread> threads;
-  for (int i = 1; i < workers; ++i) threads.emplace_back(work);
-  work();
-  for (std::thread& thread : threads) thread.join();
-  if (failure) std::rethrow_exception(failure);
+  });
   std::vector<sim::ScenarioResult> ordered;
   for (std::optional<sim::ScenarioResult>& result : results) ordered.push_back(std::move(*result));
   return ordered;
