@@ -72,6 +72,14 @@ class Energy {
          double exponent_cutoff = 12.0, const EnergyOptions& options = {});
 
   void SetImage(std::vector<ImageGaussian> image) { similarity_.SetImage(std::move(image)); }
+  // A frame's image shared with other energies of the same cutoff and exclusivity
+  // (made by MakeImage of any of them): the index is built once, not per energy.
+  void SetImage(std::shared_ptr<const SimilarityImage> image) {
+    similarity_.SetImage(std::move(image));
+  }
+  std::shared_ptr<const SimilarityImage> MakeImage(std::vector<ImageGaussian> image) const {
+    return similarity_.MakeImage(std::move(image));
+  }
   // Replaces the model (E_col's pairs and normalization with it); keeps the image and
   // the smoothness history, so a per-user fit scores many models on one frame without
   // rebuilding the image's index each time.

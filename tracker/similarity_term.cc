@@ -52,6 +52,44 @@ double LabelSimilarityFactor::Factor(const PosedGaussian& model, double model_de
   return 1.0 - std::abs(difference) / support;
 }
 
+namespace {
+
+// Throws std::invalid_argument unless the cutoff and exclusivity options are valid.
+void CheckImageOptions(double exponent_cutoff, const ExclusivityConfig& exclusivity) {
+  if (!(exponent_cutoff > 0.0)) throw std::invalid_argument("SimilarityTerm: cutoff must be > 0");
+  if (!(exclusivity.cap_scale >= 0.0) || !std::isfinite(exclusivity.cap_scale) ||
+      !(exclusivity.sharpness > 0.0) || !std::isfinite(exclusivity.sharpness)) {
+    throw std::invalid_argument(
+        "SimilarityTerm: exclusivity cap_scale must be >= 0 and sharpness > 0, both finite");
+  }
+}
+
+}  // namespace
+
+SimilarityImage::SimilarityImage(std::vector<ImageGaussian> gaussians, double exponent_cutoff,
+                                 const ExclusivityConfig& exclusivity)
+    : gaussians_(std::move(gaussians)),
+      exponent_cutoff_(exponent_cutoff),
+      exclusivity_(exclusivity) {
+  CheckImageOptions(exponent_cutoff, exclusivity);
+  // The grid orders the items by level and cell, stable in the input order (no sort
+  // here: it cost more than the rest of the grid), so the sums are deterministic.
+  grid_ = std::make_unique<const GaussianGrid>(gaussians_, exponent_cutoff_);
+  // E(C_I, C_I): every ordered pair, each Gaussian with itself included; with the
+  // exclusivity also each item's R_q, kept as 1 / T_q.
+  const bool exclusive = exclusivity_.cap_scale > 0.0;
+  if (exclusive) inverse_caps_.assign(grid_->size() + GaussianGrid::kPadding, 0.0);
+  for (int a = 0; a < grid_->size(); ++a) {
+    normalization_ += internal::ImageSelfOverlap(*grid_, exponent_cutoff_, a,
+                                                 exclusive ? inverse_caps_.data() : nullptr);
+  }
+  for (double& value : inverse_caps_) {
+    value = value > 0.0 ? 1.0 / (exclusivity_.cap_scale * value) : 0.0;
+  }
+}
+
+SimilarityImage::~SimilarityImage() = default;
+
 SimilarityTerm::SimilarityTerm(const CameraIntrinsics& intrinsics,
                                std::shared_ptr<const SimilarityFactor> factor,
                                double exponent_cutoff, const ExclusivityConfig& exclusivity,
@@ -66,41 +104,41 @@ SimilarityTerm::SimilarityTerm(const CameraIntrinsics& intrinsics,
     throw std::invalid_argument("SimilarityTerm: focal lengths must be finite and > 0");
   }
   if (!factor_) throw std::invalid_argument("SimilarityTerm: no similarity factor");
-  if (!(exponent_cutoff > 0.0)) throw std::invalid_argument("SimilarityTerm: cutoff must be > 0");
-  if (!(exclusivity.cap_scale >= 0.0) || !std::isfinite(exclusivity.cap_scale) ||
-      !(exclusivity.sharpness > 0.0) || !std::isfinite(exclusivity.sharpness)) {
-    throw std::invalid_argument(
-        "SimilarityTerm: exclusivity cap_scale must be >= 0 and sharpness > 0, both finite");
-  }
+  CheckImageOptions(exponent_cutoff, exclusivity);
   if (!std::isfinite(surface_depth_scale)) {
     throw std::invalid_argument("SimilarityTerm: surface_depth_scale must be finite");
   }
 }
 
-void SimilarityTerm::SetImage(std::vector<ImageGaussian> image) {
-  image_ = std::move(image);
-  // The grid orders the items by level and cell, stable in the input order (no sort
-  // here: it cost more than the rest of the grid), so the sums are deterministic.
-  auto grid = std::make_shared<const GaussianGrid>(image_, exponent_cutoff_);
-  // E(C_I, C_I): every ordered pair, each Gaussian with itself included; with the
-  // exclusivity also each item's R_q, kept as 1 / T_q.
-  const bool exclusive = exclusivity_.cap_scale > 0.0;
-  std::vector<double> r(exclusive ? grid->size() + GaussianGrid::kPadding : 0, 0.0);
-  normalization_ = 0.0;
-  for (int a = 0; a < grid->size(); ++a) {
-    normalization_ +=
-        internal::ImageSelfOverlap(*grid, exponent_cutoff_, a, exclusive ? r.data() : nullptr);
+std::shared_ptr<const SimilarityImage> SimilarityTerm::MakeImage(
+    std::vector<ImageGaussian> image) const {
+  return std::make_shared<const SimilarityImage>(std::move(image), exponent_cutoff_, exclusivity_);
+}
+
+void SimilarityTerm::SetImage(std::shared_ptr<const SimilarityImage> image) {
+  if (!image) throw std::invalid_argument("SimilarityTerm::SetImage: no image");
+  // Exact comparisons: the index and caps depend on these values exactly.
+  if (image->exponent_cutoff() != exponent_cutoff_ ||
+      image->exclusivity().cap_scale != exclusivity_.cap_scale ||
+      image->exclusivity().sharpness != exclusivity_.sharpness) {
+    throw std::invalid_argument(
+        "SimilarityTerm::SetImage: the image was built with another cutoff or exclusivity");
   }
-  for (double& value : r) value = value > 0.0 ? 1.0 / (exclusivity_.cap_scale * value) : 0.0;
-  inverse_caps_ = std::make_shared<const std::vector<double>>(std::move(r));
-  grid_ = std::move(grid);
+  image_ = std::move(image);
+}
+
+const std::vector<ImageGaussian>& SimilarityTerm::image() const {
+  static const std::vector<ImageGaussian> kNone;
+  return image_ ? image_->gaussians() : kNone;
 }
 
 double SimilarityTerm::Evaluate(const EnergyState& state, PoseGradient* gradient,
                                 EnergyCounters* counters) const {
-  if (image_.empty() || !(normalization_ > 0.0)) return 0.0;
+  if (!image_ || image_->gaussians().empty() || !(image_->normalization() > 0.0)) return 0.0;
   const std::vector<PosedGaussian>& model = *state.gaussians;
-  const GaussianGrid& grid = *grid_;
+  const GaussianGrid& grid = image_->grid();
+  const std::vector<ImageGaussian>& image = image_->gaussians();
+  const double normalization = image_->normalization();
   // Projection (section 3.2); false when at or behind the camera (not seen).
   const auto project = [&](const PosedGaussian& g, Projected* p) {
     const double z = g.center.z();
@@ -123,7 +161,7 @@ double SimilarityTerm::Evaluate(const EnergyState& state, PoseGradient* gradient
     const double dsp_dz = -2.0 * p.sp / z;
     return Eigen::Vector3d(d_u * intrinsics_.fx / z, d_v * intrinsics_.fy / z,
                            d_u * du_dz + d_v * dv_dz + d_sp * dsp_dz + sums.depth) /
-           normalization_;
+           normalization;
   };
   std::vector<Eigen::Vector3d> d_centres;
   if (gradient) d_centres.assign(model.size(), Eigen::Vector3d::Zero());
@@ -146,7 +184,7 @@ double SimilarityTerm::Evaluate(const EnergyState& state, PoseGradient* gradient
     const bool linear = factor_->GetLinearDepthForm(g, &form);
     PairSums sums;
     if (!linear) {
-      sums = internal::GenericFactorPairs(grid, exponent_cutoff_, p, *factor_, g, image_,
+      sums = internal::GenericFactorPairs(grid, exponent_cutoff_, p, *factor_, g, image,
                                           gradient && !exclusive, explained, nullptr);
     } else {
       Prepared at = exclusive && gradient ? next : Prepared();
@@ -173,7 +211,7 @@ double SimilarityTerm::Evaluate(const EnergyState& state, PoseGradient* gradient
     // g'(x) = (1 + x^n)^(-1/n - 1); A_q = 0 adds nothing (slope 1 there).
     w.slope.assign(grid.size() + GaussianGrid::kPadding, 1.0);
     const double n = exclusivity_.sharpness;
-    const double* inverse_caps = inverse_caps_->data();
+    const double* inverse_caps = image_->inverse_caps().data();
     for (int q = 0; q < grid.size(); ++q) {
       const double a = explained[q];
       if (a == 0.0) continue;
@@ -199,7 +237,7 @@ double SimilarityTerm::Evaluate(const EnergyState& state, PoseGradient* gradient
         SimilarityFactor::LinearDepthForm form;
         PairSums sums;
         if (!factor_->GetLinearDepthForm(g, &form)) {
-          sums = internal::GenericFactorPairs(grid, exponent_cutoff_, p, *factor_, g, image_, true,
+          sums = internal::GenericFactorPairs(grid, exponent_cutoff_, p, *factor_, g, image, true,
                                               nullptr, w.slope.data());
         } else {
           sums =
@@ -211,7 +249,7 @@ double SimilarityTerm::Evaluate(const EnergyState& state, PoseGradient* gradient
     }
   }
   if (gradient) AddCentreGradients(state, d_centres, gradient);
-  return sum / normalization_;
+  return sum / normalization;
 }
 
 }  // namespace handloop::tracker

@@ -99,6 +99,38 @@ struct ExclusivityConfig {
   double sharpness = 4.0;
 };
 
+// A frame's image Gaussians with what E_sim's pair loops need of them: the index they
+// query, the normalization E(C_I, C_I) (all pairs, including each Gaussian with
+// itself, under the cutoff) and, with the exclusivity, each Gaussian's cap. Built once
+// per frame, O(N) in the Gaussians times those within reach of each; immutable, so
+// every SimilarityTerm with the same cutoff and exclusivity can share one (a tracker's
+// depth-only and detection-guided energies, each worker's).
+class SimilarityImage {
+ public:
+  // Throws std::invalid_argument for a cutoff <= 0 or bad exclusivity options.
+  SimilarityImage(std::vector<ImageGaussian> gaussians, double exponent_cutoff,
+                  const ExclusivityConfig& exclusivity);
+  ~SimilarityImage();
+  SimilarityImage(const SimilarityImage&) = delete;
+  SimilarityImage& operator=(const SimilarityImage&) = delete;
+
+  const std::vector<ImageGaussian>& gaussians() const { return gaussians_; }
+  double normalization() const { return normalization_; }
+  double exponent_cutoff() const { return exponent_cutoff_; }
+  const ExclusivityConfig& exclusivity() const { return exclusivity_; }
+  const internal::GaussianGrid& grid() const { return *grid_; }
+  // With the exclusivity, 1 / T_q per grid item (padded); else empty.
+  const std::vector<double>& inverse_caps() const { return inverse_caps_; }
+
+ private:
+  std::vector<ImageGaussian> gaussians_;  // as given
+  double exponent_cutoff_;
+  ExclusivityConfig exclusivity_;
+  std::unique_ptr<const internal::GaussianGrid> grid_;
+  std::vector<double> inverse_caps_;
+  double normalization_ = 0.0;
+};
+
 class SimilarityTerm : public EnergyTerm {
  public:
   // Pairs whose overlap exponent d^2 / (2 (s_p^2 + s_q^2)) exceeds exponent_cutoff are
@@ -110,12 +142,16 @@ class SimilarityTerm : public EnergyTerm {
                  double exponent_cutoff = 12.0, const ExclusivityConfig& exclusivity = {},
                  double surface_depth_scale = 1.0);
 
-  // The frame's Gaussians; builds the index over them and computes the normalization
-  // E(C_I, C_I) (all pairs, including each Gaussian with itself, under the same
-  // cutoff). Once per frame: O(N) in the Gaussians times those within reach of each.
-  void SetImage(std::vector<ImageGaussian> image);
-  const std::vector<ImageGaussian>& image() const { return image_; }
-  double normalization() const { return normalization_; }
+  // The frame's Gaussians, as a SimilarityImage built with this term's cutoff and
+  // exclusivity (MakeImage). Once per frame.
+  void SetImage(std::vector<ImageGaussian> image) { SetImage(MakeImage(std::move(image))); }
+  // A frame's image built once and shared; throws std::invalid_argument when it was
+  // built with another cutoff or exclusivity than this term's.
+  void SetImage(std::shared_ptr<const SimilarityImage> image);
+  std::shared_ptr<const SimilarityImage> MakeImage(std::vector<ImageGaussian> image) const;
+  // The image's Gaussians and normalization (empty and 0 before any SetImage).
+  const std::vector<ImageGaussian>& image() const;
+  double normalization() const { return image_ ? image_->normalization() : 0.0; }
 
   // 0 for an empty image.
   double Evaluate(const EnergyState& state, PoseGradient* gradient,
@@ -128,13 +164,8 @@ class SimilarityTerm : public EnergyTerm {
   double exponent_cutoff_;
   ExclusivityConfig exclusivity_;
   double surface_depth_scale_;
-  std::vector<ImageGaussian> image_;  // as given
-  // The index the pair loops query (tracker/internal/gaussian_grid.h); immutable and
-  // shared by copies of the term, replaced by SetImage.
-  std::shared_ptr<const internal::GaussianGrid> grid_;
-  // With the exclusivity, 1 / T_q per grid item (padded); shared like grid_.
-  std::shared_ptr<const std::vector<double>> inverse_caps_;
-  double normalization_ = 0.0;
+  // Shared by copies of the term and by other terms; replaced by SetImage.
+  std::shared_ptr<const SimilarityImage> image_;
 };
 
 }  // namespace handloop::tracker

@@ -128,10 +128,12 @@ struct Tracker::State {
     return guided_energies.empty() ? nullptr : &guided_energies[worker];
   }
 
+  // Every energy has the config's cutoff and exclusivity: they share one image.
   void SetImage() {
+    const std::shared_ptr<const SimilarityImage> image = energies[0].MakeImage(gaussians.gaussians);
     for (std::vector<Energy>* set : {&energies, &guided_energies}) {
       for (Energy& energy : *set) {
-        energy.SetImage(gaussians.gaussians);
+        energy.SetImage(image);
         energy.ResetCounters();
       }
     }

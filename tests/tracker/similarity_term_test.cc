@@ -339,6 +339,44 @@ TEST(SimilarityTermTest, EvaluationIsBitwiseRepeatable) {
   }
 }
 
+// A shared image evaluates bit for bit as the term's own, for the depth and the label
+// factor alike; an image built with another cutoff or exclusivity is refused.
+TEST(SimilarityTermTest, SharedImageEvaluatesAsItsOwn) {
+  const CameraIntrinsics intrinsics;
+  const HandModel model = DefaultHandModel();
+  std::vector<ImageGaussian> image = ProjectedModel(model, BasePose(), intrinsics);
+  for (size_t i = 0; i < image.size(); ++i) image[i].label = static_cast<std::uint8_t>(1 + i % 3);
+  SimilarityTerm depth(intrinsics, std::make_shared<DepthSimilarityFactor>());
+  SimilarityTerm labels(intrinsics, std::make_shared<LabelSimilarityFactor>());
+  const std::shared_ptr<const SimilarityImage> shared = depth.MakeImage(image);
+  depth.SetImage(shared);
+  labels.SetImage(shared);
+  SimilarityTerm own_depth(intrinsics, std::make_shared<DepthSimilarityFactor>());
+  SimilarityTerm own_labels(intrinsics, std::make_shared<LabelSimilarityFactor>());
+  own_depth.SetImage(image);
+  own_labels.SetImage(image);
+  EXPECT_EQ(depth.normalization(), own_depth.normalization());
+  std::mt19937_64 random(29);
+  for (int i = 0; i < 5; ++i) {
+    const Pose pose = testing::RandomPose(random);
+    for (const auto& [a_term, b_term] : {std::pair{&depth, &own_depth}, {&labels, &own_labels}}) {
+      const Evaluation a = EvaluateWithCounters(*a_term, model, pose);
+      const Evaluation b = EvaluateWithCounters(*b_term, model, pose);
+      EXPECT_EQ(a.value, b.value);
+      EXPECT_EQ(a.pairs, b.pairs);
+      for (int dof = 0; dof < kNumDofs; ++dof) EXPECT_EQ(a.gradient[dof], b.gradient[dof]);
+    }
+  }
+  SimilarityTerm other_cutoff(intrinsics, std::make_shared<DepthSimilarityFactor>(), 8.0);
+  EXPECT_THROW(other_cutoff.SetImage(shared), std::invalid_argument);
+  ExclusivityConfig exclusive;
+  exclusive.cap_scale = 0.5;
+  SimilarityTerm other_exclusivity(intrinsics, std::make_shared<DepthSimilarityFactor>(), 12.0,
+                                   exclusive);
+  EXPECT_THROW(other_exclusivity.SetImage(shared), std::invalid_argument);
+  EXPECT_THROW(depth.SetImage(std::shared_ptr<const SimilarityImage>()), std::invalid_argument);
+}
+
 // A lattice table row: exp within 1e-13 inside the reach (the recurrence's rounding),
 // zeros beyond it, whatever the start, step and width.
 TEST(GaussianRowTest, MatchesExpWithinTheReachAndIsZeroBeyond) {
@@ -365,7 +403,7 @@ TEST(GaussianRowTest, MatchesExpWithinTheReachAndIsZeroBeyond) {
 TEST(SimilarityTermTest, EmptyImageGivesZeroAndBadIntrinsicsAreRefused) {
   const HandModel model = DefaultHandModel();
   SimilarityTerm term(CameraIntrinsics(), std::make_shared<DepthSimilarityFactor>());
-  term.SetImage({});
+  term.SetImage(std::vector<ImageGaussian>());
   EXPECT_EQ(Similarity(term, model, BasePose()), 0.0);
   CameraIntrinsics bad;
   bad.fx = 0.0;
