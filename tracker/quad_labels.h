@@ -25,8 +25,14 @@ struct QuadLabelStats {
 // what it was trained on. Ties go to the lower label; a quad voting mostly 0 (not
 // hand) gets 0, which no model Gaussian carries. depth and filtered: CV_16UC1 of one
 // size, the quads inside it (as DepthGaussiansBuilder makes them).
+// votes_per_side > 0 samples a quad wider than that on a votes_per_side^2 lattice of
+// its pixels (the centre pixel of each cell) instead of voting every pixel: the vote
+// of a quad, whose depth range is below epsilon_c, rarely needs them all, and the
+// forest is the frame's costliest step (tracker/README.md, "Late fusion"). A quad none
+// of whose sampled pixels is valid votes with all of its pixels. 0: every pixel.
 QuadLabelStats LabelQuads(const DecisionForest& forest, const cv::Mat& depth,
-                          const cv::Mat& filtered, std::vector<ImageGaussian>* gaussians);
+                          const cv::Mat& filtered, std::vector<ImageGaussian>* gaussians,
+                          int votes_per_side = 0);
 
 }  // namespace handloop::tracker
 

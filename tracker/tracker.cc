@@ -142,8 +142,8 @@ struct Tracker::State {
   void LabelQuadsWithForest(const cv::Mat& depth, TrackResult* result) {
     if (!forest) return;
     const Clock::time_point start = Clock::now();
-    const QuadLabelStats stats =
-        LabelQuads(*forest, depth, gaussians.filtered, &gaussians.gaussians);
+    const QuadLabelStats stats = LabelQuads(*forest, depth, gaussians.filtered,
+                                            &gaussians.gaussians, config.detection.votes_per_side);
     result->counters.labelled_pixels = stats.pixels_classified;
     result->counters.hand_quads = stats.hand_quads;
     result->timings.labelling_ms = MillisecondsSince(start);

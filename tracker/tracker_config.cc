@@ -197,6 +197,9 @@ const std::vector<Key>& Keys() {
     k.push_back(Integer("guided_refine_iterations", 0, 1000,
                         "depth-only iterations after a guided particle's own (late_fusion)",
                         [](C& c) { return &c.detection.guided_refine_iterations; }));
+    k.push_back(Integer("votes_per_side", 0, 64,
+                        "a quad's label vote samples this many pixels per side (0: all)",
+                        [](C& c) { return &c.detection.votes_per_side; }));
     k.push_back(Boolean("guide_initialization",
                         "initialization also tries the detection-guided energy (late_fusion)",
                         [](C& c) { return &c.detection.guide_initialization; }));

@@ -91,6 +91,9 @@ struct DetectionConfig {
   // Off by default: with the default forest it picked worse starts on the suite
   // (tracker/README.md, "Late fusion").
   bool guide_initialization = false;
+  // Pixels per side of the lattice a quad's label vote samples (tracker/quad_labels.h);
+  // 0: every pixel votes. 4: measured on the suite (tracker/README.md, "Late fusion").
+  int votes_per_side = 4;
 };
 
 struct TrackerConfig {

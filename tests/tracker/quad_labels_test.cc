@@ -79,6 +79,30 @@ TEST_F(QuadLabelsTest, OnlyThePixelsValidInTheFilteredDepthVote) {
   EXPECT_EQ(stats.pixels_classified, 4);
 }
 
+// With votes_per_side 2, an 8-pixel quad votes with the centre pixel of each 4 x 4
+// cell (offsets 2 and 6): for Quad(16, 0, 8) columns 18 (near) and 22 (far), 2 votes
+// each, so the tie goes to 0 although 4 of its 8 columns are near; a 2-pixel quad
+// still votes every pixel. A quad whose sampled pixels are all invalid votes with all
+// of its pixels.
+TEST_F(QuadLabelsTest, WideQuadsVoteWithALatticeOfTheirPixels) {
+  std::vector<ImageGaussian> quads = {Quad(16, 0, 8), Quad(13, 8, 8), Quad(0, 30, 2)};
+  QuadLabelStats stats = LabelQuads(forest_, depth_, filtered_, &quads, 2);
+  EXPECT_EQ(quads[0].label, 0);  // columns 18, 22: a tie
+  EXPECT_EQ(quads[1].label, 3);  // columns 15, 19: both near
+  EXPECT_EQ(quads[2].label, 3);
+  EXPECT_EQ(stats.pixels_classified, 4 + 4 + 4);
+  std::vector<ImageGaussian> every = {Quad(13, 8, 8)};
+  EXPECT_EQ(LabelQuads(forest_, depth_, filtered_, &every, 0).pixels_classified, 64);
+
+  // Only rows 8 and 9 valid: no sampled pixel (rows 10 and 14), so all 16 valid vote.
+  filtered_.setTo(0);
+  filtered_(cv::Rect(0, 8, 40, 2)).setTo(1);
+  std::vector<ImageGaussian> sparse = {Quad(13, 8, 8)};
+  stats = LabelQuads(forest_, depth_, filtered_, &sparse, 2);
+  EXPECT_EQ(stats.pixels_classified, 16);
+  EXPECT_EQ(sparse[0].label, 3);  // columns 13-19 near (14 votes), 20 far (2)
+}
+
 TEST_F(QuadLabelsTest, AQuadReachingPastTheImageVotesWithItsPixelsInside) {
   std::vector<ImageGaussian> quads = {Quad(32, 32, 16)};  // 8 x 8 of it inside, far
   const QuadLabelStats stats = LabelQuads(forest_, depth_, filtered_, &quads);

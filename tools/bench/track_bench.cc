@@ -13,7 +13,10 @@
 //   BM_TrackLateFusion/2particles, /3particles: late fusion (the last particle on the
 //     detection-guided energy), the forest's labels included (counter `label_us`), with
 //     the default forest ($HANDLOOP_FOREST, else the one ci/forest.sh trains into the
-//     build tree); skipped with a message when there is none.
+//     build tree); skipped with a message when there is none. Counter
+//     `labelled_pixels`: the pixels the forest labels per frame, the default
+//     votes_per_side lattice (tracker/quad_labels.h).
+//   .../3particles/every_pixel_votes: the same with votes_per_side 0.
 #include <benchmark/benchmark.h>
 
 #include <cstdlib>
@@ -51,7 +54,7 @@ std::shared_ptr<const tracker::DecisionForest> DefaultForest() {
 }
 
 void Track(benchmark::State& state, int particles, bool anatomical, int min_quad_size,
-           bool late_fusion) {
+           bool late_fusion, bool every_pixel_votes) {
   const std::vector<cv::Mat>& frames = CycleFrames();
   tracker::TrackerConfig config;
   std::shared_ptr<const tracker::DecisionForest> forest;
@@ -72,10 +75,11 @@ void Track(benchmark::State& state, int particles, bool anatomical, int min_quad
     config.energy_options = tracker::AnatomicalEnergy().options;
   }
   config.depth.min_quad_size = min_quad_size;
+  if (every_pixel_votes) config.detection.votes_per_side = 0;
   tracker::Tracker tracker(tracker::CameraIntrinsics(), config, forest);
   tracker.Track(frames[0], 0.0);
   size_t frame = 1;
-  std::int64_t pairs = 0, quads = 0, lost = 0, tracked = 0;
+  std::int64_t pairs = 0, quads = 0, lost = 0, tracked = 0, labelled = 0;
   double preprocess_ms = 0.0, optimization_ms = 0.0, labelling_ms = 0.0;
   for (auto _ : state) {
     const tracker::TrackResult result = tracker.Track(frames[frame], frame / 60.0);
@@ -86,6 +90,7 @@ void Track(benchmark::State& state, int particles, bool anatomical, int min_quad
     preprocess_ms += result.timings.preprocess_ms;
     optimization_ms += result.timings.optimization_ms;
     labelling_ms += result.timings.labelling_ms;
+    labelled += result.counters.labelled_pixels;
     ++tracked;
     frame = (frame + 1) % frames.size();
   }
@@ -95,14 +100,19 @@ void Track(benchmark::State& state, int particles, bool anatomical, int min_quad
   state.counters["quads"] = static_cast<double>(quads) / static_cast<double>(tracked);
   state.counters["preprocess_us"] = 1e3 * preprocess_ms / static_cast<double>(tracked);
   state.counters["optimize_us"] = 1e3 * optimization_ms / static_cast<double>(tracked);
-  if (late_fusion) state.counters["label_us"] = 1e3 * labelling_ms / static_cast<double>(tracked);
+  if (late_fusion) {
+    state.counters["label_us"] = 1e3 * labelling_ms / static_cast<double>(tracked);
+    state.counters["labelled_pixels"] =
+        static_cast<double>(labelled) / static_cast<double>(tracked);
+  }
   state.counters["lost"] = static_cast<double>(lost) / static_cast<double>(tracked);
 }
 
 const bool kRegistered = [] {
   const auto add = [](const char* name, int particles, bool anatomical, int min_quad_size,
-                      bool late_fusion = false) {
-    benchmark::RegisterBenchmark(name, Track, particles, anatomical, min_quad_size, late_fusion)
+                      bool late_fusion = false, bool every_pixel_votes = false) {
+    benchmark::RegisterBenchmark(name, Track, particles, anatomical, min_quad_size, late_fusion,
+                                 every_pixel_votes)
         ->Unit(benchmark::kMicrosecond);
   };
   add("BM_TrackDepthOnly/1particle", 1, false, 1);
@@ -113,6 +123,7 @@ const bool kRegistered = [] {
   add("BM_TrackDepthOnly/2particles/min_quad2", 2, false, 2);
   add("BM_TrackLateFusion/2particles", 2, false, 1, true);
   add("BM_TrackLateFusion/3particles", 3, false, 1, true);
+  add("BM_TrackLateFusion/3particles/every_pixel_votes", 3, false, 1, true, true);
   return true;
 }();
 
