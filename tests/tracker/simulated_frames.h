@@ -3,6 +3,8 @@
 #ifndef HANDLOOP_TESTS_TRACKER_SIMULATED_FRAMES_H_
 #define HANDLOOP_TESTS_TRACKER_SIMULATED_FRAMES_H_
 
+#include <gtest/gtest.h>
+
 #include <array>
 #include <string>
 #include <vector>
@@ -11,6 +13,7 @@
 #include "sim/mesh_generator.h"
 #include "sim/simulated_camera.h"
 #include "tracker/pose.h"
+#include "tracker/tracker.h"
 #include "tracker/tracker_config.h"
 
 namespace handloop::tracker {
@@ -79,6 +82,26 @@ inline double MeanFingertipError(const std::array<Eigen::Vector3d, kNumKeypoints
   double sum = 0.0;
   for (int tip : {4, 8, 12, 16, 20}) sum += (estimate[tip] - truth[tip]).norm();
   return sum / 5.0;
+}
+
+// Every output of two runs' frames bitwise equal (the determinism tests: one thread
+// against two), timings aside.
+inline void ExpectSameResults(const std::vector<TrackResult>& a,
+                              const std::vector<TrackResult>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].status, b[i].status) << i;
+    for (int dof = 0; dof < kNumDofs; ++dof) EXPECT_EQ(a[i].pose[dof], b[i].pose[dof]) << i;
+    EXPECT_EQ(a[i].energy, b[i].energy) << i;
+    EXPECT_EQ(a[i].winning_particle, b[i].winning_particle) << i;
+    EXPECT_EQ(a[i].guided_winner, b[i].guided_winner) << i;
+    EXPECT_EQ(a[i].counters.quads, b[i].counters.quads) << i;
+    EXPECT_EQ(a[i].counters.labelled_pixels, b[i].counters.labelled_pixels) << i;
+    EXPECT_EQ(a[i].counters.hand_quads, b[i].counters.hand_quads) << i;
+    EXPECT_EQ(a[i].counters.gaussian_pairs, b[i].counters.gaussian_pairs) << i;
+    EXPECT_EQ(a[i].counters.evaluations, b[i].counters.evaluations) << i;
+    EXPECT_EQ(a[i].counters.iterations, b[i].counters.iterations) << i;
+  }
 }
 
 }  // namespace handloop::tracker

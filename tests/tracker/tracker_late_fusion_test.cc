@@ -64,18 +64,7 @@ TEST(TrackerLateFusionTest, IdenticalWithOneAndTwoThreads) {
       results[threads - 1].push_back(tracker.Track(Motion().depth[i], i / 60.0));
     }
   }
-  for (size_t i = 0; i < results[0].size(); ++i) {
-    const TrackResult& a = results[0][i];
-    const TrackResult& b = results[1][i];
-    EXPECT_EQ(a.status, b.status);
-    for (int dof = 0; dof < kNumDofs; ++dof) EXPECT_EQ(a.pose[dof], b.pose[dof]) << i << " " << dof;
-    EXPECT_EQ(a.energy, b.energy);
-    EXPECT_EQ(a.winning_particle, b.winning_particle);
-    EXPECT_EQ(a.guided_winner, b.guided_winner);
-    EXPECT_EQ(a.counters.labelled_pixels, b.counters.labelled_pixels);
-    EXPECT_EQ(a.counters.gaussian_pairs, b.counters.gaussian_pairs);
-    EXPECT_EQ(a.counters.evaluations, b.counters.evaluations);
-  }
+  ExpectSameResults(results[0], results[1]);
 }
 
 TEST(TrackerLateFusionTest, DepthOnlyNeitherNeedsNorUsesAForest) {

@@ -145,18 +145,7 @@ TEST(TrackerTest, IdenticalWithOneAndTwoThreads) {
       results[threads - 1].push_back(tracker.Track(sequence.depth[i], i / 60.0));
     }
   }
-  for (size_t i = 0; i < sequence.depth.size(); ++i) {
-    const TrackResult& a = results[0][i];
-    const TrackResult& b = results[1][i];
-    EXPECT_EQ(a.status, b.status);
-    for (int dof = 0; dof < kNumDofs; ++dof) EXPECT_EQ(a.pose[dof], b.pose[dof]) << i << " " << dof;
-    EXPECT_EQ(a.energy, b.energy);
-    EXPECT_EQ(a.winning_particle, b.winning_particle);
-    EXPECT_EQ(a.counters.quads, b.counters.quads);
-    EXPECT_EQ(a.counters.gaussian_pairs, b.counters.gaussian_pairs);
-    EXPECT_EQ(a.counters.evaluations, b.counters.evaluations);
-    EXPECT_EQ(a.counters.iterations, b.counters.iterations);
-  }
+  ExpectSameResults(results[0], results[1]);
   // Three particles did differ: not every frame's winner is particle 0.
   int other_winners = 0;
   for (const TrackResult& r : results[0]) other_winners += r.winning_particle > 0;
