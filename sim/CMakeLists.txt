@@ -41,7 +41,7 @@ target_include_directories(handloop_sim PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/handloop>)
 target_link_libraries(handloop_sim
   PUBLIC Eigen3::Eigen opencv_core
-  PRIVATE embree nlohmann_json::nlohmann_json opencv_imgproc opencv_imgcodecs assimp::assimp yaml-cpp
+  PRIVATE embree nlohmann_json::nlohmann_json opencv_imgproc assimp::assimp yaml-cpp
           VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore Threads::Threads PNG::PNG)
 
 install(TARGETS handloop_sim EXPORT handloopTargets

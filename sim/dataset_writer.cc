@@ -181,8 +181,8 @@ DatasetJobResult RunDatasetJob(const DatasetGenerator& generator, const DatasetJ
       try {
         worker.Make(todo[slot], &item);
         const std::string name = ItemName(item.index);
-        const std::string depth = internal::EncodeGreyPng(item.depth, job.png_compression);
-        const std::string labels = internal::EncodeGreyPng(item.labels, job.png_compression);
+        const std::string depth = internal::EncodePng(item.depth, job.png_compression);
+        const std::string labels = internal::EncodePng(item.labels, job.png_compression);
         const std::string annotation = AnnotationJson(config, sensor, item).dump() + "\n";
         WriteAtomically(job.out / "depth" / (name + ".png"), depth);
         WriteAtomically(job.out / "labels" / (name + ".png"), labels);

@@ -7,11 +7,11 @@
 #include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
 #include "sim/input_error.h"
 #include "sim/internal/json_lines.h"
+#include "sim/internal/png_reader.h"
 #include "sim/internal/yaml_fields.h"
 
 namespace handloop::sim {
@@ -239,19 +239,21 @@ CameraIntrinsics LoadIntrinsics(const fs::path& file) {
 }
 
 cv::Mat ReadRecordedDepth(const fs::path& file, const CameraIntrinsics& intrinsics) {
-  const cv::Mat depth = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
-  if (depth.empty()) throw InputError(file.string() + ": cannot read it as an image");
-  if (depth.type() != CV_16UC1) {
-    throw InputError(file.string() + ": not 16-bit single-channel depth (OpenCV type " +
-                     std::to_string(depth.type()) + ")");
-  }
-  if (depth.cols != intrinsics.width || depth.rows != intrinsics.height) {
-    throw InputError(file.string() + ": " + std::to_string(depth.cols) + "x" +
-                     std::to_string(depth.rows) + ", but the intrinsics are " +
-                     std::to_string(intrinsics.width) + "x" + std::to_string(intrinsics.height) +
-                     " (--intrinsics FILE)");
-  }
-  return depth;
+  // The header is checked before the pixels are read: a wrong frame costs nothing.
+  return internal::DecodeGreyPng(
+      internal::ReadWholeFile(file), file.string(), [&](const internal::PngHeader& header) {
+        if (header.bit_depth != 16 || header.channels != 1) {
+          throw InputError(file.string() + ": not 16-bit single-channel depth (" +
+                           std::to_string(header.bit_depth) + "-bit, " +
+                           std::to_string(header.channels) + " channel(s))");
+        }
+        if (header.width != intrinsics.width || header.height != intrinsics.height) {
+          throw InputError(file.string() + ": " + std::to_string(header.width) + "x" +
+                           std::to_string(header.height) + ", but the intrinsics are " +
+                           std::to_string(intrinsics.width) + "x" +
+                           std::to_string(intrinsics.height) + " (--intrinsics FILE)");
+        }
+      });
 }
 
 Annotations LoadAnnotations(const fs::path& file, int frame_count) {

@@ -3,10 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include "sim/internal/html_text.h"
+#include "sim/internal/png_writer.h"
 #include "sim/preview.h"
 
 namespace handloop::sim::internal {
@@ -149,7 +149,9 @@ Snapshot DrawFrame(const ScenarioResult& result, int frame, const cv::Mat& depth
                             " s" + error + snapshot.status;
   const cv::Mat image =
       DrawSnapshot(depth, intrinsics, record.truth, ScoredEstimate(result.run, frame), label);
-  cv::imencode(".png", image, snapshot.png);
+  // Level 6: the report embeds these, so size matters more than the milliseconds.
+  const std::string png = internal::EncodePng(image, 6);
+  snapshot.png.assign(png.begin(), png.end());
   return snapshot;
 }
 

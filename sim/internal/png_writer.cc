@@ -18,9 +18,9 @@ void Flush(png_structp) {}
 
 }  // namespace
 
-std::string EncodeGreyPng(const cv::Mat& image, int compression_level) {
-  if (image.type() != CV_8UC1 && image.type() != CV_16UC1) {
-    throw InputError("PNG writer: only 8- and 16-bit grey images");
+std::string EncodePng(const cv::Mat& image, int compression_level) {
+  if (image.type() != CV_8UC1 && image.type() != CV_16UC1 && image.type() != CV_8UC3) {
+    throw InputError("PNG writer: only 8- and 16-bit grey and 8-bit colour images");
   }
   std::string out;
   out.reserve(image.total() * image.elemSize() + 1024);
@@ -38,7 +38,9 @@ std::string EncodeGreyPng(const cv::Mat& image, int compression_level) {
   }
   png_set_write_fn(png, &out, Append, Flush);
   const int bits = image.depth() == CV_16U ? 16 : 8;
-  png_set_IHDR(png, info, image.cols, image.rows, bits, PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
+  const bool colour = image.channels() == 3;
+  png_set_IHDR(png, info, image.cols, image.rows, bits,
+               colour ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_GRAY, PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   const int level = std::max(0, std::min(9, compression_level));
   png_set_filter(png, PNG_FILTER_TYPE_BASE, level == 0 ? PNG_FILTER_NONE : PNG_FILTER_UP);
@@ -46,6 +48,7 @@ std::string EncodeGreyPng(const cv::Mat& image, int compression_level) {
   png_set_compression_strategy(png, level == 0 ? 0 /* Z_DEFAULT_STRATEGY */ : 3 /* Z_RLE */);
   png_write_info(png, info);
   if (bits == 16) png_set_swap(png);  // PNG is big-endian; the Mat is little-endian
+  if (colour) png_set_bgr(png);
   for (int row = 0; row < image.rows; ++row) {
     png_write_row(png, const_cast<png_bytep>(image.ptr<png_byte>(row)));
   }

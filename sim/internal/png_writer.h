@@ -1,4 +1,5 @@
-// Grey PNG encoding through libpng, for the dataset writer's hot loop.
+// PNG encoding through libpng: grey for the dataset writer's hot loop, colour for the
+// report's snapshots (without OpenCV's imgcodecs: sim/internal/png_reader.h says why).
 //
 // cv::imencode spends several milliseconds on a 320x240 16-bit image whatever the
 // compression level (its filter heuristics and byte-wise output). Here level 0 stores
@@ -14,8 +15,9 @@
 
 namespace handloop::sim::internal {
 
-// image: CV_8UC1 or CV_16UC1. Throws InputError if libpng fails.
-std::string EncodeGreyPng(const cv::Mat& image, int compression_level);
+// image: CV_8UC1, CV_16UC1 (grey) or CV_8UC3 (colour in OpenCV's blue-green-red
+// order). Throws InputError for another type or if libpng fails.
+std::string EncodePng(const cv::Mat& image, int compression_level);
 
 }  // namespace handloop::sim::internal
 

@@ -35,8 +35,8 @@ void DatasetItemBench(benchmark::State& state, bool encode) {
   for (auto _ : state) {
     worker.Make(index++ % 1000, &item);
     if (encode) {
-      benchmark::DoNotOptimize(internal::EncodeGreyPng(item.depth, 0).size());
-      benchmark::DoNotOptimize(internal::EncodeGreyPng(item.labels, 0).size());
+      benchmark::DoNotOptimize(internal::EncodePng(item.depth, 0).size());
+      benchmark::DoNotOptimize(internal::EncodePng(item.labels, 0).size());
     }
     benchmark::DoNotOptimize(item.depth.data);
   }
@@ -50,8 +50,8 @@ void DatasetChecksumsBench(benchmark::State& state) {
   std::vector<std::string> files;
   for (std::uint64_t index = 0; index < 64; ++index) {
     worker.Make(index, &item);
-    files.push_back(internal::EncodeGreyPng(item.depth, 0));
-    files.push_back(internal::EncodeGreyPng(item.labels, 0));
+    files.push_back(internal::EncodePng(item.depth, 0));
+    files.push_back(internal::EncodePng(item.labels, 0));
   }
   size_t next = 0, bytes = 0;
   for (auto _ : state) {
