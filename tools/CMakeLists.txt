@@ -11,8 +11,9 @@ target_compile_definitions(handloop_tracker_adapter PRIVATE
 
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(handloop ${cli_sources})
+# No opencv_imgcodecs (sim/png_files.h): its formats' libraries slowed every start.
 target_link_libraries(handloop PRIVATE handloop_sim handloop_tracker_adapter CLI11::CLI11 nlohmann_json::nlohmann_json
-  opencv_imgproc opencv_imgcodecs)
+  opencv_imgproc)
 target_include_directories(handloop PRIVATE ${PROJECT_SOURCE_DIR})
 # PCL only for handloop dataset --pcd (tools/cli/dataset_pcd.cc).
 target_include_directories(handloop SYSTEM PRIVATE ${PCL_INCLUDE_DIR})

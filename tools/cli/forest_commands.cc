@@ -10,12 +10,12 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
 #include <thread>
 
 #include "sim/input_error.h"
+#include "sim/png_files.h"
 #include "sim/preview.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/text_files.h"
@@ -47,10 +47,11 @@ std::vector<tracker::ForestImage> LoadItems(const fs::path& dir, int limit) {
     tracker::ForestImage item;
     for (const char* key : {"depth", "labels"}) {
       const fs::path file = dir / record.at(key).at("path").get<std::string>();
-      cv::Mat image = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+      cv::Mat image = sim::ReadGreyPng(file);
       const int type = std::string(key) == "depth" ? CV_16UC1 : CV_8UC1;
-      if (image.empty() || image.type() != type) {
-        throw sim::InputError(file.string() + ": missing, unreadable or of another type");
+      if (image.type() != type) {
+        throw sim::InputError(file.string() + ": " +
+                              (type == CV_16UC1 ? "not 16-bit depth" : "not 8-bit labels"));
       }
       (std::string(key) == "depth" ? item.depth : item.labels) = image;
     }
@@ -293,7 +294,7 @@ Command AddEvalForestCommand(CLI::App& parent) {
               cv::hconcat(truth_colours, colours, both);
               char name[64];
               std::snprintf(name, sizeof name, "overlay_%02zu.png", i);
-              cv::imwrite((fs::path(options->overlays) / name).string(), both);
+              WriteTextFileAtomically(fs::path(options->overlays) / name, sim::EncodePng(both));
             }
             return kExitOk;
           }};

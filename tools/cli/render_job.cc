@@ -5,14 +5,15 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "sim/input_error.h"
+#include "sim/png_files.h"
 #include "sim/preview.h"
 #include "sim/rig_io.h"
 #include "sim/simulated_camera.h"
+#include "tools/cli/text_files.h"
 
 namespace handloop::cli {
 namespace {
@@ -25,10 +26,9 @@ std::string FrameFileName(int frame) {
   return name;
 }
 
+// Level 1: fast, and still far smaller than stored rows.
 void WritePng(const std::filesystem::path& path, const cv::Mat& image) {
-  if (!cv::imwrite(path.string(), image)) {
-    throw sim::InputError("cannot write '" + path.string() + "'");
-  }
+  WriteTextFile(path, sim::EncodePng(image, 1));
 }
 
 nlohmann::json PoseJson(const std::string& name, const sim::HandPose& pose) {
