@@ -240,15 +240,18 @@ const double* UniformSpanPairs(const GaussianGrid& grid, const Span& span, const
                                const LatticeTables& t, UniformSums* sums, double* explained,
                                const double* slope) {
   UniformSums s = *sums;
+  // With tables there are no exps: exps is null and stays so (no offset on a null
+  // pointer).
+  constexpr int kExpsPerStep = kTables ? 0 : 2;
   int i = span.begin;
-  for (; i + 1 < span.end; i += 2, exps += 2) {
+  for (; i + 1 < span.end; i += 2, exps += kExpsPerStep) {
     UniformPairStep<kOptions, kMode, kTables, false>(grid, i, m, half_inv, scale, exps, t, &s,
                                                      explained, slope);
   }
   if (i < span.end) {
     UniformPairStep<kOptions, kMode, kTables, true>(grid, i, m, half_inv, scale, exps, t, &s,
                                                     explained, slope);
-    exps += 2;
+    exps += kExpsPerStep;
   }
   *sums = s;
   return exps;
