@@ -15,8 +15,19 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(HANDLOOP_BUILD_TESTS "Build the GoogleTest tests" ON)
 option(HANDLOOP_BUILD_BENCHMARKS "Build the Google Benchmark benchmarks" ON)
 option(HANDLOOP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HANDLOOP_FUZZ "Build the libFuzzer targets in fuzz/ (clang only; implies HANDLOOP_SANITIZE)" OFF)
 
 add_compile_options(-Wall -Wextra)
+# One instrumented build serves the sanitizer tests and the fuzz targets: everything
+# gets libFuzzer's coverage hooks (fuzzer-no-link), only fuzz/ links libFuzzer's main.
+if(HANDLOOP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "HANDLOOP_FUZZ=ON needs clang (libFuzzer), not ${CMAKE_CXX_COMPILER_ID}: "
+      "configure with -DCMAKE_CXX_COMPILER=clang++ (Debian: clang, libclang-rt-14-dev)")
+  endif()
+  set(HANDLOOP_SANITIZE ON)
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 if(HANDLOOP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -43,6 +54,10 @@ include(GNUInstallDirs)
 add_subdirectory(sim)
 add_subdirectory(tracker)
 add_subdirectory(tools)
+
+if(HANDLOOP_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(HANDLOOP_BUILD_TESTS)
   find_package(GTest REQUIRED)

@@ -1,16 +1,36 @@
 #!/usr/bin/env bash
-# Builds every test with AddressSanitizer, UndefinedBehaviorSanitizer and
-# LeakSanitizer into build-sanitize/ and runs them; any report fails the run.
+# Builds the tests and the program with AddressSanitizer, UndefinedBehaviorSanitizer and
+# LeakSanitizer (build-sanitize/, clang: ci/sanitize_build.sh, the same build the fuzz
+# targets of ci/fuzz.sh use) and runs every unit test, then a short subset of the
+# scenario library through `handloop run`; any sanitizer report fails the run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash ci/setup.sh
-# -g1: line tables for the sanitizers' stack traces, without the full debug info that
-# makes compiling and linking this build several minutes slower.
-cmake -S . -B build-sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDLOOP_SANITIZE=ON \
-  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O2 -g1 -DNDEBUG" -DHANDLOOP_BUILD_BENCHMARKS=OFF >/dev/null
-cmake --build build-sanitize --parallel "$(nproc)"
+bash ci/sanitize_build.sh
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # Unit tests only: the scenario tests (label scenario) are far too slow under ASan
 # and are not even registered in a sanitizer build.
 ctest --test-dir build-sanitize -L unit --output-on-failure --parallel "$(nproc)"
+
+# A few scenarios, cut to their first 0.25 s (15 frames at 60 fps): the whole closed
+# loop (mesh, renderer, sensor, tracker with the default forest, metrics, reports)
+# under the sanitizers. Their criteria are meant for whole runs, so a verdict (exit 1)
+# is fine here; bad input (2) or a sanitizer abort is not.
+forest="${HANDLOOP_FOREST:-build/models/default.forest}"
+[ -f "$forest" ] || bash ci/forest.sh build
+export HANDLOOP_FOREST="$forest"
+short=build-sanitize/short_scenarios
+rm -rf "$short"
+mkdir -p "$short"
+for name in pinch_fast harsh_noise exit_reenter; do
+  sed 's/^duration_s: .*/duration_s: 0.25/' "scenarios/$name.yaml" >"$short/$name.yaml"
+  status=0
+  build-sanitize/tools/handloop run "$short/$name.yaml" --report "$short/$name" --threads 2 \
+    >"$short/$name.log" 2>&1 || status=$?
+  if [ "$status" -gt 1 ] || [ ! -f "$short/$name/report.json" ]; then
+    cat "$short/$name.log" >&2
+    echo "ci/sanitize.sh: scenario $name under the sanitizers: exit $status" >&2
+    exit 1
+  fi
+  echo "ci/sanitize.sh: scenario $name (0.25 s) under the sanitizers: exit $status (a verdict), no sanitizer report"
+done

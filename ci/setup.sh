@@ -4,7 +4,8 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake ninja-build pkg-config git
+  build-essential cmake ninja-build pkg-config git python3
+  clang clang-14 libclang-rt-14-dev
   libembree-dev libopencv-dev libeigen3-dev libassimp-dev libpcl-dev libvtk9-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev libcli11-dev nlohmann-json3-dev librandom123-dev libpng-dev

@@ -70,14 +70,16 @@ std::vector<std::pair<std::string, YamlField>> YamlField::Entries() const {
 }
 
 void YamlField::ExpectMap(std::initializer_list<std::string_view> keys) const {
-  for (const auto& [key, value] : Entries()) {
+  for (const auto& entry : Entries()) {
+    // A named copy: clang 14 (the fuzz build) cannot capture a structured binding.
+    const std::string& key = entry.first;
     bool known = false;
     for (std::string_view k : keys) known = known || k == key;
     if (!known) {
       // The key's own line: the value may sit on later lines.
       const int key_line = [&] {
-        for (const auto& entry : node_) {
-          if (entry.first.Scalar() == key) return entry.first.Mark().line + 1;
+        for (const auto& node_entry : node_) {
+          if (node_entry.first.Scalar() == key) return node_entry.first.Mark().line + 1;
         }
         return line_;
       }();

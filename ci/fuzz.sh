@@ -1,0 +1,68 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (fuzz/, clang, in the sanitizer build build-sanitize/)
+# and runs each for a bounded time on seeds made from the repository's files. Any
+# crash, sanitizer report, leak, timeout or out-of-memory fails the run and prints
+# the reproducer. Usage: ci/fuzz.sh [TARGET...] (default every fuzz/*_fuzzer.cc).
+#   HANDLOOP_FUZZ_SECONDS  per target (default 30)
+#   HANDLOOP_FUZZ_JOBS     targets at once (default: the number of cores)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds="${HANDLOOP_FUZZ_SECONDS:-30}"
+jobs="${HANDLOOP_FUZZ_JOBS:-$(nproc)}"
+bash ci/sanitize_build.sh fuzz_targets
+
+if [ "$#" -gt 0 ]; then
+  targets=("$@")
+else
+  targets=()
+  for source in fuzz/*_fuzzer.cc; do targets+=("$(basename "$source" .cc)"); done
+fi
+
+work=build-sanitize/fuzz
+rm -rf "$work/seeds" "$work/logs" "$work/findings"
+mkdir -p "$work/logs" "$work/findings" "$work/corpus"
+python3 fuzz/make_seeds.py . "$work/seeds"
+
+# One target: new inputs go to its corpus (kept between runs of this build), the
+# seeds are read only; the log and any reproducer are named after the target.
+run_target() {
+  local target="$1"
+  local dictionary=()
+  case "$target" in
+    recording_fuzzer | report_comparison_fuzzer | merge_fuzzer) dictionary=(-dict=fuzz/dictionaries/json.dict) ;;
+    scenario_fuzzer) dictionary=(-dict=fuzz/dictionaries/scenario_fuzzer.dict) ;;
+  esac
+  mkdir -p "$work/corpus/$target" "$work/seeds/$target"
+  # -timeout: seconds one input may take (the mesh target reads a 350 kB glTF under ASan
+  # on a loaded machine); -rss_limit_mb also caps single allocations (malloc_limit_mb).
+  build-sanitize/fuzz/"$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+    -print_final_stats=1 -artifact_prefix="$work/findings/$target-" "${dictionary[@]}" \
+    "$work/corpus/$target" "$work/seeds/$target" >"$work/logs/$target.log" 2>&1
+  echo $? >"$work/logs/$target.status"
+}
+
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+for target in "${targets[@]}"; do
+  while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
+  (set +e; run_target "$target") &
+done
+wait
+failed=()
+for target in "${targets[@]}"; do
+  if [ "$(cat "$work/logs/$target.status")" = 0 ]; then
+    echo "ci/fuzz.sh: $target: $(grep -E '^stat::number_of_executed_units' "$work/logs/$target.log" |
+      awk '{print $2}') inputs in ${seconds} s, nothing found"
+  else
+    failed+=("$target")
+    echo "ci/fuzz.sh: $target FOUND A PROBLEM (log $work/logs/$target.log):" >&2
+    grep -E 'ERROR|SUMMARY|runtime error|Test unit written' "$work/logs/$target.log" | head -20 >&2
+    for reproducer in "$work/findings/$target-"*; do
+      [ -e "$reproducer" ] && echo "  reproduce: build-sanitize/fuzz/$target $reproducer" >&2
+    done
+  fi
+done
+if [ "${#failed[@]}" -gt 0 ]; then
+  echo "ci/fuzz.sh: findings in ${failed[*]} (fuzz/README.md: reproducing a finding)" >&2
+  exit 1
+fi
+echo "ci/fuzz.sh: ${#targets[@]} targets, ${seconds} s each, nothing found"

@@ -1,0 +1,5 @@
+units: mm
+joints:
+  wrist: wrist
+  index_mcp: index_mcp
+  forearm: palm
