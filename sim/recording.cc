@@ -79,23 +79,24 @@ CameraIntrinsics IntrinsicsFromJson(const json& value, const std::string& where)
 
 void LoadOurLayout(const fs::path& frames_file, Recording* recording) {
   internal::ForEachJsonLine(frames_file, [recording](const json& record, const std::string& where) {
-    if (!record.is_object() || !record["frame"].is_number_integer() ||
-        !record["timestamp"].is_number()) {
+    if (!record.is_object() || !internal::Member(record, "frame").is_number_integer() ||
+        !internal::Member(record, "timestamp").is_number()) {
       throw InputError(where + ": a frame needs an integer 'frame' and a number 'timestamp'");
     }
     RecordedFrame frame;
-    frame.frame = record["frame"].get<int>();
+    frame.frame = internal::Member(record, "frame").get<int>();
     if (frame.frame != static_cast<int>(recording->frames.size())) {
       throw InputError(where + ": frame " + std::to_string(frame.frame) + ", expected " +
                        std::to_string(recording->frames.size()) + " (frames in order from 0)");
     }
-    frame.timestamp_s = record["timestamp"].get<double>();
-    if (record.value("delivered", true)) {
-      if (!record["depth"].is_string()) throw InputError(where + ": 'depth' is not a path");
-      frame.depth = recording->dir / record["depth"].get<std::string>();
+    frame.timestamp_s = internal::Member(record, "timestamp").get<double>();
+    if (internal::BooleanMember(record, "delivered", true, where)) {
+      if (!internal::Member(record, "depth").is_string())
+        throw InputError(where + ": 'depth' is not a path");
+      frame.depth = recording->dir / internal::Member(record, "depth").get<std::string>();
     }
     if (recording->frames.empty() && record.contains("intrinsics")) {
-      recording->intrinsics = IntrinsicsFromJson(record["intrinsics"], where);
+      recording->intrinsics = IntrinsicsFromJson(internal::Member(record, "intrinsics"), where);
       recording->intrinsics_from_recording = true;
     }
     recording->frames.push_back(frame);
@@ -167,15 +168,15 @@ void LoadPos3d(const fs::path& file, int frame_count, Annotations* annotations) 
 void LoadJsonLines(const fs::path& file, int frame_count, Annotations* annotations) {
   annotations->format = "jsonl";
   internal::ForEachJsonLine(file, [&](const json& record, const std::string& where) {
-    if (!record.is_object() || !record["frame"].is_number_integer()) {
+    if (!record.is_object() || !internal::Member(record, "frame").is_number_integer()) {
       throw InputError(where + ": an annotation needs an integer 'frame'");
     }
-    const int frame = record["frame"].get<int>();
+    const int frame = internal::Member(record, "frame").get<int>();
     if (frame < 0 || frame >= frame_count) {
       throw InputError(where + ": frame " + std::to_string(frame) + ", but the recording has " +
                        std::to_string(frame_count) + " frames");
     }
-    const json& keypoints = record["keypoints_camera_mm"];
+    const json& keypoints = internal::Member(record, "keypoints_camera_mm");
     if (!keypoints.is_array() || keypoints.size() != kNumKeypoints) {
       throw InputError(where + ": 'keypoints_camera_mm' must be 21 [x, y, z] in mm");
     }

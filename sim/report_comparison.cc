@@ -51,7 +51,7 @@ ReportFile ReadReport(const fs::path& path) {
   } catch (const json::exception& error) {
     throw InputError(read.file.string() + ": not JSON: " + error.what());
   }
-  if (!read.report.is_object() || read.report.value("tool", "") != "handloop" ||
+  if (!read.report.is_object() || internal::Member(read.report, "tool") != "handloop" ||
       !read.report["scenarios"].is_array()) {
     throw InputError(read.file.string() + ": not a handloop report");
   }
@@ -66,7 +66,7 @@ ReportFile ReadReport(const fs::path& path) {
 // tracker_ms by frame for each scenario whose frames the report directory holds.
 std::map<std::string, std::map<int, double>> ReadTimings(const ReportFile& report) {
   std::map<std::string, std::map<int, double>> timings;
-  const json& scenarios = report.report["scenarios"];
+  const json& scenarios = internal::Member(report.report, "scenarios");
   for (const json& scenario : scenarios) {
     const std::string name = scenario.value("name", "");
     fs::path frames = report.dir / "frames" / (name + ".jsonl");
@@ -77,11 +77,13 @@ std::map<std::string, std::map<int, double>> ReadTimings(const ReportFile& repor
     }
     std::map<int, double>& by_frame = timings[name];
     internal::ForEachJsonLine(frames, [&by_frame](const json& record, const std::string& where) {
-      if (!record.is_object() || !record["frame"].is_number_integer()) {
+      if (!record.is_object() || !internal::Member(record, "frame").is_number_integer()) {
         throw InputError(where + ": not a frame record (no integer 'frame')");
       }
-      if (record.value("tracked", false) && record["tracker_ms"].is_number()) {
-        by_frame[record["frame"].get<int>()] = record["tracker_ms"].get<double>();
+      if (internal::BooleanMember(record, "tracked", false, where) &&
+          internal::Member(record, "tracker_ms").is_number()) {
+        by_frame[internal::Member(record, "frame").get<int>()] =
+            internal::Member(record, "tracker_ms").get<double>();
       }
     });
   }
@@ -249,24 +251,25 @@ ComparedReport LoadComparedReport(const fs::path& path, const std::vector<fs::pa
   const ReportFile file = ReadReport(path);
   ComparedReport report;
   report.source = file.file.string();
-  report.git_commit = StringOr(file.report["build"], "git_commit", "unknown");
+  report.git_commit = StringOr(internal::Member(file.report, "build"), "git_commit", "unknown");
   report.mode = StringOr(file.report, "mode", "unknown");
-  report.cpu_model = StringOr(file.report["machine"], "cpu_model", "unknown");
-  if (file.report["tracker_overrides"].is_array()) {
-    for (const json& key : file.report["tracker_overrides"]) {
+  report.cpu_model = StringOr(internal::Member(file.report, "machine"), "cpu_model", "unknown");
+  if (internal::Member(file.report, "tracker_overrides").is_array()) {
+    for (const json& key : internal::Member(file.report, "tracker_overrides")) {
       if (key.is_string()) report.tracker_overrides.push_back(key.get<std::string>());
     }
   }
-  for (const json& entry : file.report["scenarios"]) {
-    if (!entry.is_object() || !entry["name"].is_string() || !entry["metrics"].is_object()) {
+  for (const json& entry : internal::Member(file.report, "scenarios")) {
+    if (!entry.is_object() || !internal::Member(entry, "name").is_string() ||
+        !internal::Member(entry, "metrics").is_object()) {
       throw InputError(report.source + ": a scenario without a name or metrics");
     }
     ComparedReport::Scenario scenario;
-    scenario.name = entry["name"].get<std::string>();
-    scenario.passed = entry.value("passed", false);
-    scenario.as_expected = entry.value("as_expected", false);
-    scenario.metrics = FlatMetrics(entry["metrics"]);
-    scenario.output_hash = StringOr(entry["metrics"], "output_hash", "");
+    scenario.name = internal::Member(entry, "name").get<std::string>();
+    scenario.passed = internal::BooleanMember(entry, "passed", false, report.source);
+    scenario.as_expected = internal::BooleanMember(entry, "as_expected", false, report.source);
+    scenario.metrics = FlatMetrics(internal::Member(entry, "metrics"));
+    scenario.output_hash = StringOr(internal::Member(entry, "metrics"), "output_hash", "");
     report.scenarios[scenario.name] = std::move(scenario);
   }
   auto timings = ReadTimings(file);
@@ -274,9 +277,10 @@ ComparedReport LoadComparedReport(const fs::path& path, const std::vector<fs::pa
   for (const fs::path& run : more_runs) {
     const ReportFile other = ReadReport(run);
     for (const char* key : {"build", "mode", "tracker_overrides"}) {
-      if (other.report[key] == file.report[key]) continue;
-      throw InputError(other.file.string() + ": " + key + " " + other.report[key].dump() +
-                       " differs from " + report.source + "'s " + file.report[key].dump() +
+      if (internal::Member(other.report, key) == internal::Member(file.report, key)) continue;
+      throw InputError(other.file.string() + ": " + key + " " +
+                       internal::Member(other.report, key).dump() + " differs from " +
+                       report.source + "'s " + internal::Member(file.report, key).dump() +
                        " (repeated runs come from one build and settings)");
     }
     report.timing_runs.push_back(ReadTimings(other));

@@ -44,6 +44,7 @@ add_executable(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/run_command_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/suite_command_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/compare_command_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/merge_command_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/track_command_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/dataset_command_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/forest_commands_test.cc

@@ -36,4 +36,19 @@ void ForEachJsonLine(
   }
 }
 
+const nlohmann::json& Member(const nlohmann::json& object, const std::string& key) {
+  static const nlohmann::json kNull;
+  if (!object.is_object()) return kNull;
+  const auto found = object.find(key);
+  return found == object.end() ? kNull : *found;
+}
+
+bool BooleanMember(const nlohmann::json& object, const std::string& key, bool fallback,
+                   const std::string& where) {
+  const nlohmann::json& value = Member(object, key);
+  if (value.is_null()) return fallback;
+  if (!value.is_boolean()) throw InputError(where + ": '" + key + "' is not true or false");
+  return value.get<bool>();
+}
+
 }  // namespace handloop::sim::internal

@@ -82,5 +82,41 @@ TEST(RecordingTest, IntrinsicsFilesNeedEveryKey) {
   EXPECT_THROW(LoadIntrinsics(dir / "extra.yaml"), InputError);
 }
 
+// Records with members missing or of the wrong type (fuzz/recording_fuzzer.cc): each an
+// InputError naming the file and line. A missing member used to be read through
+// nlohmann's const operator[], past the end of the object (ASan: heap-buffer-overflow).
+TEST(RecordingTest, FrameRecordsWithMissingOrWrongMembersAreRefusedByLine) {
+  const fs::path dir = testing::FreshTempDir("recording_bad_records");
+  const auto refusal = [&](const std::string& frames) {
+    std::ofstream(dir / "frames.jsonl") << frames;
+    try {
+      LoadRecording(dir);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_THAT(refusal("{}\n"),
+              HasSubstr("frames.jsonl:1: a frame needs an integer 'frame' and a number"));
+  EXPECT_THAT(refusal(R"({"frame": 0})"), HasSubstr("frames.jsonl:1: a frame needs"));
+  EXPECT_THAT(refusal(R"({"frame": 0, "timestamp": 0})"),
+              HasSubstr("frames.jsonl:1: 'depth' is not a path"));
+  EXPECT_THAT(refusal(R"({"frame": 0, "timestamp": 0, "delivered": 1, "depth": "a.png"})"),
+              HasSubstr("frames.jsonl:1: 'delivered' is not true or false"));
+  EXPECT_THAT(refusal(R"({"frame": 0, "timestamp": 0, "delivered": false, "intrinsics": 3})"),
+              HasSubstr("frames.jsonl:1: 'intrinsics' is not an object"));
+
+  std::ofstream(dir / "annotations.jsonl") << R"({"frame": 0})"
+                                           << "\n";
+  try {
+    LoadAnnotations(dir / "annotations.jsonl", 4);
+    FAIL() << "read an annotation without keypoints";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("annotations.jsonl:1: 'keypoints_camera_mm' must be 21"));
+  }
+  std::ofstream(dir / "annotations.jsonl") << "[1, 2]\n";
+  EXPECT_THROW(LoadAnnotations(dir / "annotations.jsonl", 4), InputError);
+}
+
 }  // namespace
 }  // namespace handloop::sim

@@ -221,5 +221,44 @@ TEST(ReportComparisonTest, RefusesWhatCannotBeCompared) {
   }
 }
 
+// Reports with members missing or of the wrong type (fuzz/report_comparison_fuzzer.cc).
+// A report without "build" or a frame record without "tracker_ms" used to be read
+// through nlohmann's const operator[], past the end of the object (ASan:
+// heap-buffer-overflow); a wrong type escaped as nlohmann's type_error, naming no file.
+TEST(ReportComparisonTest, MissingOrMistypedMembersAreReadSafelyOrRefusedByName) {
+  const fs::path dir = testing::FreshTempDir("compare_bad_members");
+  std::ofstream(dir / "report.json") << R"({"tool": "handloop", "schema_version": 1,
+      "scenarios": [{"name": "a", "metrics": {"tip_error_mm_mean": 3}}]})";
+  std::ofstream(dir / "frames.jsonl") << R"({"frame": 0, "tracked": true})"
+                                      << "\n"
+                                      << R"({"frame": 1, "tracked": true, "tracker_ms": 2})";
+  const ComparedReport report = LoadComparedReport(dir);
+  EXPECT_EQ(report.git_commit, "unknown");
+  EXPECT_EQ(report.cpu_model, "unknown");
+  ASSERT_EQ(report.timing_runs.size(), 1u);
+  EXPECT_EQ(report.timing_runs[0].at("a").size(), 1u);
+
+  const auto refusal = [&](const std::string& report_json, const std::string& frames) {
+    std::ofstream(dir / "report.json") << report_json;
+    std::ofstream(dir / "frames.jsonl") << frames;
+    try {
+      LoadComparedReport(dir);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string("no error");
+  };
+  const std::string scenario = R"("scenarios": [{"name": "a", "metrics": {}}])";
+  EXPECT_THAT(refusal(R"({"tool": 7, "schema_version": 1, )" + scenario + "}", ""),
+              HasSubstr("report.json: not a handloop report"));
+  EXPECT_THAT(refusal(R"({"tool": "handloop", "schema_version": 1, "scenarios": [{"name": "a",
+      "metrics": {}, "passed": 1}]})",
+                      ""),
+              HasSubstr("report.json: 'passed' is not true or false"));
+  EXPECT_THAT(refusal(R"({"tool": "handloop", "schema_version": 1, )" + scenario + "}",
+                      R"({"frame": 0, "tracked": "yes"})"),
+              HasSubstr("frames.jsonl:1: 'tracked' is not true or false"));
+}
+
 }  // namespace
 }  // namespace handloop::sim

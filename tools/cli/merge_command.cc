@@ -10,6 +10,7 @@
 
 #include "sim/harness_report.h"
 #include "sim/input_error.h"
+#include "sim/internal/json_lines.h"
 #include "tools/cli/commands.h"
 #include "tools/cli/staged_directory.h"
 #include "tools/cli/text_files.h"
@@ -19,6 +20,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using sim::internal::BooleanMember;
+using sim::internal::Member;
 
 struct ShardReport {
   fs::path dir;
@@ -36,6 +39,7 @@ ShardReport ReadShard(const fs::path& dir) {
   } catch (const json::exception& error) {
     throw sim::InputError(file.string() + ": not JSON: " + error.what());
   }
+  if (!shard.report.is_object()) throw sim::InputError(file.string() + ": not a handloop report");
   const json& version = shard.report["schema_version"];
   if (!version.is_number_integer() || version.get<int>() != sim::kReportSchemaVersion) {
     throw sim::InputError(file.string() + ": schema_version " + version.dump() +
@@ -44,6 +48,24 @@ ShardReport ReadShard(const fs::path& dir) {
   if (shard.report["tool"] != "handloop" || !shard.report["scenarios"].is_array()) {
     throw sim::InputError(file.string() + ": not a handloop report");
   }
+  // What the merge reads later, checked here so every problem names this file.
+  for (const json& scenario : shard.report["scenarios"]) {
+    const json& name = Member(scenario, "name");
+    // Names become file names (frames/NAME.jsonl): only scenario names, as the parser
+    // allows them ([a-z0-9_]+), never a path out of the output directory.
+    if (!name.is_string() || name.get<std::string>().empty() ||
+        name.get<std::string>().find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") !=
+            std::string::npos) {
+      throw sim::InputError(file.string() + ": a scenario without a name of [a-z0-9_]+");
+    }
+    BooleanMember(scenario, "passed", false, file.string());
+    BooleanMember(scenario, "as_expected", false, file.string());
+  }
+  const json& info = Member(shard.report, "shard");
+  if (shard.report.contains("shard") &&
+      (!Member(info, "index").is_number_integer() || !Member(info, "count").is_number_integer())) {
+    throw sim::InputError(file.string() + ": 'shard' needs an integer index and count");
+  }
   return shard;
 }
 
@@ -51,10 +73,11 @@ ShardReport ReadShard(const fs::path& dir) {
 // parts of one suite run.
 void CheckCompatible(const ShardReport& first, const ShardReport& other) {
   for (const char* key : {"build", "mode", "tracker_overrides"}) {
-    if (first.report[key] == other.report[key]) continue;
+    if (Member(first.report, key) == Member(other.report, key)) continue;
     throw sim::InputError((other.dir / "report.json").string() + ": " + key + " " +
-                          other.report[key].dump() + " differs from " +
-                          (first.dir / "report.json").string() + "'s " + first.report[key].dump() +
+                          Member(other.report, key).dump() + " differs from " +
+                          (first.dir / "report.json").string() + "'s " +
+                          Member(first.report, key).dump() +
                           " (shards of one suite come from one build and settings)");
   }
   if (first.report.contains("shard") != other.report.contains("shard")) {
@@ -66,14 +89,14 @@ void CheckCompatible(const ShardReport& first, const ShardReport& other) {
 // Every shard of the same count, each once, none missing.
 void CheckShards(const std::vector<ShardReport>& shards) {
   if (!shards.front().report.contains("shard")) return;
-  const int count = shards.front().report["shard"].value("count", 0);
+  const int count = Member(shards.front().report, "shard")["count"].get<int>();
   std::map<int, fs::path> seen;
   for (const ShardReport& shard : shards) {
-    const json& info = shard.report["shard"];
-    const int index = info.value("index", 0);
-    if (info.value("count", 0) != count) {
+    const json& info = Member(shard.report, "shard");
+    const int index = info["index"].get<int>();
+    if (info["count"].get<int>() != count) {
       throw sim::InputError("'" + shard.dir.string() + "': shard " + std::to_string(index) + "/" +
-                            std::to_string(info.value("count", 0)) + ", but '" +
+                            std::to_string(info["count"].get<int>()) + ", but '" +
                             shards.front().dir.string() + "' is one of " + std::to_string(count));
     }
     const auto [known, inserted] = seen.emplace(index, shard.dir);
@@ -95,7 +118,9 @@ fs::path FramesFile(const ShardReport& shard, const std::string& name) {
   const fs::path suite_frames = shard.dir / "frames" / (name + ".jsonl");
   if (fs::is_regular_file(suite_frames)) return suite_frames;
   const fs::path run_frames = shard.dir / "frames.jsonl";
-  if (shard.report["scenarios"].size() == 1 && fs::is_regular_file(run_frames)) return run_frames;
+  if (Member(shard.report, "scenarios").size() == 1 && fs::is_regular_file(run_frames)) {
+    return run_frames;
+  }
   throw sim::InputError("'" + shard.dir.string() + "': no frames for scenario '" + name + "' (" +
                         suite_frames.string() + ")");
 }
@@ -130,8 +155,8 @@ Command AddMergeCommand(CLI::App& parent) {
         std::map<std::string, fs::path> owner;
         double wall_s = 0.0;
         for (const ShardReport& shard : shards) {
-          for (const json& scenario : shard.report["scenarios"]) {
-            const std::string name = scenario.value("name", "");
+          for (const json& scenario : Member(shard.report, "scenarios")) {
+            const std::string name = Member(scenario, "name").get<std::string>();
             const auto [known, inserted] = owner.emplace(name, shard.dir);
             if (!inserted) {
               throw sim::InputError("scenario '" + name + "' is in both '" +
@@ -140,7 +165,8 @@ Command AddMergeCommand(CLI::App& parent) {
             }
             scenarios.emplace(name, std::make_pair(scenario, FramesFile(shard, name)));
           }
-          wall_s = std::max(wall_s, shard.report["summary"].value("wall_s", 0.0));
+          const json& shard_wall_s = Member(Member(shard.report, "summary"), "wall_s");
+          if (shard_wall_s.is_number()) wall_s = std::max(wall_s, shard_wall_s.get<double>());
         }
 
         json merged = shards.front().report;
@@ -152,8 +178,8 @@ Command AddMergeCommand(CLI::App& parent) {
         for (const auto& [name, entry] : scenarios) {  // std::map: name order
           const json& scenario = entry.first;
           list.push_back(scenario);
-          passed += scenario.value("passed", false) ? 1 : 0;
-          const bool expected = scenario.value("as_expected", false);
+          passed += BooleanMember(scenario, "passed", false, "") ? 1 : 0;
+          const bool expected = BooleanMember(scenario, "as_expected", false, "");
           as_expected += expected ? 1 : 0;
           if (!expected) unexpected.push_back(name);
         }
