@@ -25,12 +25,14 @@ std::uint64_t Fnv1a(const std::string& bytes, std::size_t size) {
   return hash;
 }
 
-// A hand-like blob at 400 mm on a 64x48 image, background 0.
+// A hand-like blob at 400 mm on a 160x120 image (wide enough that a huge offset added
+// to x can overflow), a near-range strip of 1-150 mm depths, background 0.
 cv::Mat TestDepth() {
-  cv::Mat depth(48, 64, CV_16UC1, cv::Scalar(0));
-  for (int y = 10; y < 40; ++y) {
-    for (int x = 16; x < 48; ++x) depth.at<std::uint16_t>(y, x) = 380 + (x + y) % 40;
+  cv::Mat depth(120, 160, CV_16UC1, cv::Scalar(0));
+  for (int y = 30; y < 90; ++y) {
+    for (int x = 50; x < 150; ++x) depth.at<std::uint16_t>(y, x) = 380 + (x + y) % 40;
   }
+  for (int x = 0; x < 150; ++x) depth.at<std::uint16_t>(100, x) = x + 1;
   return depth;
 }
 

@@ -12,6 +12,8 @@ namespace {
 constexpr char kMagic[8] = {'H', 'L', 'F', 'O', 'R', 'E', 'S', 'T'};
 // 2: unary_fraction and hand_fraction in the config, features rounded as internal/forest_feature.h.
 constexpr std::uint32_t kVersion = 2;
+// |u|, |v| of a stored node, pixel-mm: far beyond any trained one (max_offset 60000).
+constexpr float kMaxStoredOffset = 16777216.0f;  // 2^24
 
 std::uint64_t Fnv1a(const std::string& bytes, size_t size) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
@@ -117,6 +119,15 @@ DecisionForest DecisionForest::Deserialize(const std::string& bytes) {
   c.min_depth_mm = reader.Get<float>("config");
   c.max_depth_mm = reader.Get<float>("config");
   c.seed = reader.Get<std::uint64_t>("config");
+  // Inference takes 1 / d for a depth d in the volume: with d >= 1 mm an offset of at
+  // most kMaxStoredOffset pixel-mm stays a valid int pixel coordinate; a larger one
+  // (finite, 3.2e11 at d = 150 mm) made x + offset overflow int.
+  if (!(c.min_depth_mm >= 1.0f && c.max_depth_mm > c.min_depth_mm &&
+        std::isfinite(c.max_depth_mm))) {
+    throw std::invalid_argument("forest model: working volume [" + std::to_string(c.min_depth_mm) +
+                                ", " + std::to_string(c.max_depth_mm) +
+                                "] mm is not 1 <= min < max");
+  }
   DecisionForest forest(c);
   const std::uint32_t trees = reader.Get<std::uint32_t>("tree count");
   for (std::uint32_t t = 0; t < trees; ++t) {
@@ -149,6 +160,13 @@ DecisionForest DecisionForest::Deserialize(const std::string& bytes) {
                 : (node.leaf < 0 || node.leaf >= static_cast<std::int64_t>(leaves))) {
         throw std::invalid_argument("forest model: node " + std::to_string(i) +
                                     " refers outside its tree");
+      }
+      for (const float offset : {node.u[0], node.u[1], node.v[0], node.v[1]}) {
+        if (inner && !(std::abs(offset) <= kMaxStoredOffset)) {
+          throw std::invalid_argument("forest model: node " + std::to_string(i) + " has offset " +
+                                      std::to_string(offset) + " (at most " +
+                                      std::to_string(kMaxStoredOffset) + " pixel-mm)");
+        }
       }
     }
     forest.AddTree(std::move(tree));
