@@ -7,6 +7,35 @@ add_test(NAME test_forest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools/make_te
   $<TARGET_FILE:handloop> ${PROJECT_BINARY_DIR}/test_forest)
 set_tests_properties(test_forest PROPERTIES FIXTURES_SETUP test_forest LABELS unit TIMEOUT 600)
 
+# Registers a GoogleTest program's tests with the label `unit`: each test its own CTest
+# test, or in a sanitizer build `shards` CTest tests of one process each (GoogleTest's
+# own sharding: every test runs exactly once). Under ASan a process start and the
+# meshes and rigs the tests share through function-local statics cost seconds, paid
+# once a shard instead of once a test. NEEDS_FOREST: the test_forest fixture.
+function(handloop_add_unit_tests target shards)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "NEEDS_FOREST" "" "")
+  set(properties LABELS unit)
+  set(environment "")
+  if(arg_NEEDS_FOREST)
+    list(APPEND properties FIXTURES_REQUIRED test_forest)
+    set(environment "HANDLOOP_FOREST=${test_forest}")
+  endif()
+  if(NOT HANDLOOP_SANITIZE)
+    if(arg_NEEDS_FOREST)
+      list(APPEND properties ENVIRONMENT ${environment})
+    endif()
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
+    return()
+  endif()
+  math(EXPR last "${shards} - 1")
+  foreach(index RANGE ${last})
+    set(name ${target}.shard_${index}_of_${shards})
+    add_test(NAME ${name} COMMAND ${target})
+    set_tests_properties(${name} PROPERTIES ${properties} TIMEOUT 1200
+      ENVIRONMENT "GTEST_TOTAL_SHARDS=${shards};GTEST_SHARD_INDEX=${index};${environment}")
+  endforeach()
+endfunction()
+
 # One test program per module; every test carries the CTest label `unit`.
 file(GLOB sim_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/internal/*_test.cc)
@@ -18,7 +47,7 @@ target_link_libraries(sim_test PRIVATE handloop_sim GTest::gtest_main GTest::gmo
 target_compile_definitions(sim_test PRIVATE
   HANDLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HANDLOOP_CLI="$<TARGET_FILE:handloop>")
-gtest_discover_tests(sim_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+handloop_add_unit_tests(sim_test 4)
 
 # The tracker's tests may link sim/ to render test frames; the tracker itself may not.
 file(GLOB tracker_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tracker/*_test.cc
@@ -28,7 +57,7 @@ if(tracker_test_sources)
   target_include_directories(tracker_test PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(tracker_test PRIVATE handloop_tracker handloop_sim GTest::gtest_main
     GTest::gmock opencv_imgproc)
-  gtest_discover_tests(tracker_test PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+  handloop_add_unit_tests(tracker_test 3)
 endif()
 
 # The real tracker behind the harness (tools/adapter), run in the closed loop.
@@ -36,8 +65,7 @@ file(GLOB tools_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools
 add_executable(tools_test ${tools_test_sources})
 target_include_directories(tools_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(tools_test PRIVATE handloop_tracker_adapter GTest::gtest_main GTest::gmock)
-gtest_discover_tests(tools_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
-  FIXTURES_REQUIRED test_forest ENVIRONMENT HANDLOOP_FOREST=${test_forest})
+handloop_add_unit_tests(tools_test 1 NEEDS_FOREST)
 
 # Tests that run the handloop program itself.
 add_executable(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli_test.cc
@@ -58,8 +86,7 @@ target_link_libraries(cli_test PRIVATE handloop_sim GTest::gtest_main GTest::gmo
 target_compile_definitions(cli_test PRIVATE HANDLOOP_CLI="$<TARGET_FILE:handloop>"
   HANDLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test handloop)
-gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit
-  FIXTURES_REQUIRED test_forest ENVIRONMENT HANDLOOP_FOREST=${test_forest})
+handloop_add_unit_tests(cli_test 3 NEEDS_FOREST)
 
 # The scenario library: one CTest test per scenarios/*.yaml (label `scenario`), each
 # `handloop run FILE --report BUILD/scenario_reports/NAME`; it fails when the verdict
