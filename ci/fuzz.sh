@@ -5,6 +5,7 @@
 # the reproducer. Usage: ci/fuzz.sh [TARGET...] (default every fuzz/*_fuzzer.cc).
 #   HANDLOOP_FUZZ_SECONDS  per target (default 30)
 #   HANDLOOP_FUZZ_JOBS     targets at once (default: the number of cores)
+#   HANDLOOP_FUZZ_WORK     seeds, corpora, logs, findings (default build-sanitize/fuzz-runs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${HANDLOOP_FUZZ_SECONDS:-30}"
@@ -18,7 +19,7 @@ else
   for source in fuzz/*_fuzzer.cc; do targets+=("$(basename "$source" .cc)"); done
 fi
 
-work=build-sanitize/fuzz
+work="${HANDLOOP_FUZZ_WORK:-build-sanitize/fuzz-runs}"
 rm -rf "$work/seeds" "$work/logs" "$work/findings"
 mkdir -p "$work/logs" "$work/findings" "$work/corpus"
 python3 fuzz/make_seeds.py . "$work/seeds"

@@ -114,6 +114,8 @@ def main():
           example.replace("mesh: default, side: right", "mesh: ../meshes/hand_left.glb, side: left"))
 
     for name in sorted(os.listdir(os.path.join(source_dir, "sim/sensor_profiles"))):
+        if not name.endswith(".yaml"):
+            continue
         write(out_dir, "sensor_profile_fuzzer", name,
               read(source_dir, os.path.join("sim/sensor_profiles", name)))
 

@@ -24,7 +24,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const handloop::cli::Command merge = handloop::cli::AddMergeCommand(app);
   const std::string shard = (fuzz::ScratchDirectory() / "shard").string();
   const std::string out = (fuzz::ScratchDirectory() / "merged").string();
-  std::vector<std::string> arguments = {"--report", out, shard, "merge"};  // reversed
+  // "merge SHARD --report OUT", in the reverse order CLI11 takes a vector in.
+  std::vector<std::string> arguments = {out, "--report", shard, "merge"};
   app.parse(arguments);
   // The command prints a summary line per merge: silenced.
   std::cout.setstate(std::ios::failbit);

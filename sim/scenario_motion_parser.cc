@@ -70,7 +70,7 @@ std::vector<Keyframe> ParseKeyframes(const YamlField& field, const ScenarioConte
         const auto dof = FindDof(key);
         if (dof && *dof < kNumGlobalDofs) value.Fail("use position_mm and rotation_deg");
         const std::string text = value.Text();
-        AtField(value, [&] { SetDofFromText(key, text, &pose); });
+        AtField(value, [&, &key = key] { SetDofFromText(key, text, &pose); });
       }
     }
     if (auto v = item.Get("position_mm")) {

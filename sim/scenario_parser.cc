@@ -284,7 +284,7 @@ namespace internal {
 void ParseHandShape(const YamlField& field, HandShape* shape, std::vector<std::string>* keys) {
   for (const auto& [key, value] : field.Entries()) {
     const std::string text = value.Text();
-    AtField(value, [&] { SetShapeKey(key, text, shape); });
+    AtField(value, [&, &key = key] { SetShapeKey(key, text, shape); });
     keys->push_back(key + "=" + text);
   }
 }
@@ -325,7 +325,7 @@ SensorProfile ParseSensorProfile(const YamlField& field, const std::filesystem::
   if (auto set = field.Get("set")) {
     for (const auto& [key, value] : set->Entries()) {
       const std::string text = value.Text();
-      AtField(value, [&] { SetSensorKey(key, text, &loaded); });
+      AtField(value, [&, &key = key] { SetSensorKey(key, text, &loaded); });
     }
   }
   return loaded;
