@@ -12,10 +12,10 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 # and are not even registered in a sanitizer build.
 ctest --test-dir build-sanitize -L unit --output-on-failure --parallel "$(nproc)"
 
-# A few scenarios, cut to their first 0.25 s (15 frames at 60 fps): the whole closed
-# loop (mesh, renderer, sensor, tracker with the default forest, metrics, reports)
-# under the sanitizers. Their criteria are meant for whole runs, so a verdict (exit 1)
-# is fine here; bad input (2) or a sanitizer abort is not.
+# A few scenarios at 5 fps instead of 60 (15-20 frames of the same motion): the whole
+# closed loop (mesh, renderer, sensor, tracker with the default forest, metrics,
+# reports) under the sanitizers. Their criteria are meant for 60 fps, so a verdict
+# (exit 1) is fine here; bad input (2) or a sanitizer abort is not.
 forest="${HANDLOOP_FOREST:-build/models/default.forest}"
 [ -f "$forest" ] || bash ci/forest.sh build
 export HANDLOOP_FOREST="$forest"
@@ -23,7 +23,7 @@ short=build-sanitize/short_scenarios
 rm -rf "$short"
 mkdir -p "$short"
 for name in pinch_fast harsh_noise exit_reenter; do
-  sed 's/^duration_s: .*/duration_s: 0.25/' "scenarios/$name.yaml" >"$short/$name.yaml"
+  sed 's/^fps: .*/fps: 5/' "scenarios/$name.yaml" >"$short/$name.yaml"
   status=0
   build-sanitize/tools/handloop run "$short/$name.yaml" --report "$short/$name" --threads 2 \
     >"$short/$name.log" 2>&1 || status=$?
@@ -32,5 +32,5 @@ for name in pinch_fast harsh_noise exit_reenter; do
     echo "ci/sanitize.sh: scenario $name under the sanitizers: exit $status" >&2
     exit 1
   fi
-  echo "ci/sanitize.sh: scenario $name (0.25 s) under the sanitizers: exit $status (a verdict), no sanitizer report"
+  echo "ci/sanitize.sh: scenario $name (5 fps) under the sanitizers: exit $status (a verdict), no sanitizer report"
 done

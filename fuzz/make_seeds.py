@@ -155,10 +155,12 @@ def main():
           "".join("%s=%s\n" % (key, "1") for key in keys))
     write(out_dir, "tracker_config_fuzzer", "mode", "mode=late_fusion\nparticles.count=3\n")
 
-    # report.json, then NUL and frames.jsonl (fuzz/report_comparison_fuzzer.cc).
+    # report.json, then NUL and frames.jsonl (fuzz/report_comparison_fuzzer.cc). The
+    # baseline cut to a few scenarios: whole (124 kB) it runs ten times fewer inputs a
+    # second, with nothing the cut versions lack.
     baseline = read(source_dir, "scenarios/baselines/report.json")
     for target in ("report_comparison_fuzzer", "merge_fuzzer"):
-        write(out_dir, target, "baseline_report.json", baseline)
+        write(out_dir, target, "three_scenarios", small_report(baseline, 3))
         write(out_dir, target, "one_scenario",
               small_report(baseline, 1).encode() + b"\x00" + frames_lines(5, True).encode())
         write(out_dir, target, "two_scenarios", small_report(baseline, 2))
