@@ -93,6 +93,17 @@ std::string ValueText(const SensorKey& key, const SensorParameters& parameters) 
   return parameters.*key.codes_field ? "depthsense" : "zero";
 }
 
+// A map key's text. A key that is a list or map (YAML's `? [a]: 1`, found by
+// fuzz/sensor_profile_fuzzer.cc) made as<std::string>() throw yaml-cpp's
+// TypedBadConversion, which named neither the file nor the line.
+std::string KeyText(const YAML::Node& key, const std::string& where) {
+  if (!key.IsScalar()) {
+    throw InputError(where + ":" + std::to_string(key.Mark().line + 1) +
+                     ": keys must be plain words");
+  }
+  return key.Scalar();
+}
+
 // Applies the `parameters` map of a profile document; `where` names the document.
 void ApplyParameters(const YAML::Node& map, const std::string& where, SensorParameters* parameters,
                      std::set<std::string>* seen) {
@@ -101,7 +112,7 @@ void ApplyParameters(const YAML::Node& map, const std::string& where, SensorPara
                      ": 'parameters' must be a map of sensor keys");
   }
   for (const auto& entry : map) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = KeyText(entry.first, where);
     const std::string line = where + ":" + std::to_string(entry.first.Mark().line + 1) + ": ";
     if (!entry.second.IsScalar()) throw InputError(line + KeyName(key) + " needs a single value");
     try {
@@ -132,7 +143,7 @@ ProfileDocument ParseProfile(const std::string& text, const std::string& where,
   ProfileDocument document;
   document.parameters = start;
   for (const auto& entry : root) {
-    const std::string key = entry.first.as<std::string>();
+    const std::string key = KeyText(entry.first, where);
     const std::string line = where + ":" + std::to_string(entry.first.Mark().line + 1) + ": ";
     if (key == "parameters") continue;
     if (key != "name" && key != "description" && key != "base") {

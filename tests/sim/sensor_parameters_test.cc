@@ -126,6 +126,23 @@ TEST(SensorProfileTest, BadFilesNameFileLineAndKey) {
               HasSubstr(list + ":2: sensor key 'supersample' needs a single value"));
 }
 
+// Keys that are lists or maps (YAML's complex keys `? KEY`): found by
+// fuzz/sensor_profile_fuzzer.cc, the committed input a mutated senz3d.yaml. yaml-cpp's
+// TypedBadConversion escaped, naming neither the file nor the line.
+TEST(SensorProfileTest, KeysThatAreNotWordsNameFileAndLine) {
+  const std::string found = std::string(HANDLOOP_SOURCE_DIR) +
+                            "/tests/data/fuzz_regressions/sensor_profile_complex_key.yaml";
+  EXPECT_THAT(MessageOf([&] { LoadSensorProfile(found); }),
+              HasSubstr(found + ":9: keys must be plain words"));
+  const std::string top = WriteFile("complex_top.yaml", "? [name]\n: x\n");
+  EXPECT_THAT(MessageOf([&] { LoadSensorProfile(top); }),
+              HasSubstr(top + ":1: keys must be plain words"));
+  const std::string nested =
+      WriteFile("complex_nested.yaml", "parameters:\n  ? {supersample: 2}\n  : 3\n");
+  EXPECT_THAT(MessageOf([&] { LoadSensorProfile(nested); }),
+              HasSubstr(nested + ":2: keys must be plain words"));
+}
+
 TEST(SensorProfileTest, HelpListsEveryKey) {
   const std::string help = SensorKeysHelp();
   for (const auto& [key, value] : SensorKeyValues(SensorParameters())) {
