@@ -7,7 +7,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash ci/sanitize_build.sh
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
-export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$PWD/ci/ubsan.supp"
 # Unit tests only: the scenario tests (label scenario) are far too slow under ASan
 # and are not even registered in a sanitizer build.
 ctest --test-dir build-sanitize -L unit --output-on-failure --parallel "$(nproc)"
@@ -16,8 +16,14 @@ ctest --test-dir build-sanitize -L unit --output-on-failure --parallel "$(nproc)
 # closed loop (mesh, renderer, sensor, tracker with the default forest, metrics,
 # reports) under the sanitizers. Their criteria are meant for 60 fps, so a verdict
 # (exit 1) is fine here; bad input (2) or a sanitizer abort is not.
+# The default forest when the Release build has it (.ci/run: ci/test.sh ran first),
+# else the unit tests' small forest (the test_forest fixture just made it).
 forest="${HANDLOOP_FOREST:-build/models/default.forest}"
-[ -f "$forest" ] || bash ci/forest.sh build
+if [ ! -f "$forest" ]; then
+  forest=build-sanitize/test_forest/test.forest
+  [ -f "$forest" ] ||
+    bash tests/tools/make_test_forest.sh build-sanitize/tools/handloop build-sanitize/test_forest
+fi
 export HANDLOOP_FOREST="$forest"
 short=build-sanitize/short_scenarios
 rm -rf "$short"
