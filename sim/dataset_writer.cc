@@ -137,6 +137,28 @@ std::map<std::uint64_t, json> ReadManifest(const fs::path& file, bool repair) {
   return items;
 }
 
+// Temporary files of runs killed mid-write (".NAME.partial-PID"). Only once every
+// item is listed: before that another shard, perhaps on another machine, may be
+// writing its own.
+void RemoveStrayTemporaries(const fs::path& dir) {
+  const auto remove_in = [](const fs::path& folder) {
+    std::error_code error;
+    for (const fs::directory_entry& entry : fs::directory_iterator(folder, error)) {
+      const std::string name = entry.path().filename().string();
+      if (entry.is_regular_file() && name.rfind('.', 0) == 0 &&
+          name.find(".partial-") != std::string::npos) {
+        std::error_code ignored;
+        fs::remove(entry.path(), ignored);
+      }
+    }
+  };
+  remove_in(dir);
+  std::error_code error;
+  for (const fs::directory_entry& folder : fs::directory_iterator(dir, error)) {
+    if (folder.is_directory()) remove_in(folder.path());
+  }
+}
+
 }  // namespace
 
 DatasetJobResult RunDatasetJob(const DatasetGenerator& generator, const DatasetJob& job) {
@@ -278,6 +300,7 @@ DatasetSummary FinalizeDataset(const fs::path& dir, bool verify_files) {
   }
   WriteAtomically(dir / "manifest.jsonl", manifest);
   WriteAtomically(dir / "annotations.jsonl", annotations);
+  RemoveStrayTemporaries(dir);
   return {count, sum.Hex()};
 }
 

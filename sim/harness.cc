@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "sim/faults.h"
 #include "sim/motion.h"
 #include "sim/simulated_camera.h"
 #include "sim/skinning.h"
@@ -41,8 +42,14 @@ class Loop {
   const CapturedFrame& Simulate(int i, FrameRecord* record) {
     record->frame = i;
     record->time_s = scenario_.FrameTime(i);
-    camera_.Capture([this](double t) { return scene_.At(t); }, static_cast<std::uint32_t>(i),
-                    record->time_s, &captured_);
+    const auto scene_at = [this, i](double t) {
+      SceneState scene = scene_.At(t);
+      ApplySceneFaults(scenario_.faults, i, &scene);
+      return scene;
+    };
+    camera_.Capture(scene_at, static_cast<std::uint32_t>(i), record->time_s, &captured_);
+    // Between the sensor and the tracker: the truth (above) knows nothing of them.
+    ApplySensorFaults(scenario_.faults, scenario_.seed, i, &captured_.sensor);
     record->truth = captured_.truth.keypoints_camera;
     record->delivered = captured_.sensor.delivered;
     record->timestamp_s = captured_.sensor.timestamp;
@@ -104,7 +111,9 @@ class Loop {
         skipped.timestamp_s = skipped.time_s;
         skipped.delivered = true;
         skipped.dropped_busy = true;
-        skipped.truth = TruthAt(rig_, scene_.At(skipped.time_s));
+        SceneState scene = scene_.At(skipped.time_s);
+        ApplySceneFaults(scenario_.faults, i, &scene);
+        skipped.truth = TruthAt(rig_, scene);
         ++i;
       }
     }
@@ -165,6 +174,7 @@ ScenarioRun RunScenario(const Scenario& scenario, const HandRig& rig, TrackerUnd
   run.stage_names = tracker->StageNames();
   run.counter_names = tracker->CounterNames();
   run.tracker_description = tracker->Description();
+  run.faults = scenario.faults;
   run.frames.resize(scenario.FrameCount());
   for (size_t i = 0; i < run.frames.size(); ++i) run.frames[i].frame = static_cast<int>(i);
   Loop loop(scenario, rig, tracker, options);

@@ -59,6 +59,7 @@ struct ScenarioRun {
   std::vector<std::string> stage_names;
   std::vector<std::string> counter_names;
   std::string tracker_description;
+  std::vector<Fault> faults;  // the scenario's, for the fault metrics
   // Realtime: frames whose simulation finished after their delivery instant (the
   // simulator, not the tracker, was late; their latency is measured from the end of
   // the simulation).

@@ -167,6 +167,49 @@ void AddTimings(const ScenarioRun& run, std::map<std::string, double>* values) {
   }
 }
 
+// Per fault (sim/faults.h): its recovery frame is the first tracked frame from its
+// RecoveryStart() on that is not lost and has a tip error below kRecoveredTipErrorMm.
+void AddFaultMetrics(const ScenarioRun& run, ScenarioMetrics* metrics) {
+  std::map<std::string, double>& values = metrics->values;
+  const int count = static_cast<int>(run.frames.size());
+  std::vector<bool> in_fault(count, false);
+  std::vector<bool> lost_in_fault(count, false);
+  std::vector<double> recoveries;
+  int unrecovered = 0;
+  int settled_from = 0;  // scored frames from here on are after every recovery
+  for (const Fault& fault : run.faults) {
+    for (int i = fault.first_frame; i <= fault.last_frame && i < count; ++i) in_fault[i] = true;
+    int recovered = -1;
+    for (int i = std::max(fault.RecoveryStart(), 0); i < count && recovered < 0; ++i) {
+      const FrameRecord& record = run.frames[i];
+      const FrameScore& score = metrics->frames[i];
+      if (record.tracked && record.output.status != kStatusLost && score.scored &&
+          score.tip_error_mm < kRecoveredTipErrorMm) {
+        recovered = i;
+      }
+    }
+    const int end = recovered < 0 ? count : recovered;
+    for (int i = std::max(fault.first_frame, 0); i < end; ++i) {
+      if (run.frames[i].tracked && run.frames[i].output.status == kStatusLost) {
+        lost_in_fault[i] = true;
+      }
+    }
+    if (recovered < 0) ++unrecovered;
+    recoveries.push_back(end - fault.RecoveryStart());
+    settled_from = std::max(settled_from, end);
+  }
+  std::vector<double> settled;
+  for (int i = settled_from; i < count; ++i) {
+    if (metrics->frames[i].scored) settled.push_back(metrics->frames[i].tip_error_mm);
+  }
+  values["fault_frames"] = static_cast<double>(std::count(in_fault.begin(), in_fault.end(), true));
+  values["fault_frames_lost"] =
+      static_cast<double>(std::count(lost_in_fault.begin(), lost_in_fault.end(), true));
+  values["fault_recovery_frames_max"] = recoveries.empty() ? 0.0 : Max(recoveries);
+  values["faults_unrecovered"] = unrecovered;
+  values["tip_error_mm_after_faults_mean"] = Mean(settled);
+}
+
 }  // namespace
 
 const std::vector<int>& FingertipKeypoints() {
@@ -223,7 +266,12 @@ std::vector<std::string> MetricNames(const std::vector<std::string>& stage_names
                                     "tracker_ms_max",
                                     "latency_ms_p50",
                                     "latency_ms_p95",
-                                    "latency_ms_max"};
+                                    "latency_ms_max",
+                                    "fault_frames",
+                                    "fault_frames_lost",
+                                    "fault_recovery_frames_max",
+                                    "faults_unrecovered",
+                                    "tip_error_mm_after_faults_mean"};
   for (const char* bound : kErrorBounds) {
     names.push_back(std::string("pct_frames_tip_error_below_mm.") + bound);
   }
@@ -301,6 +349,7 @@ ScenarioMetrics ComputeMetrics(const ScenarioRun& run, double fps) {
   AddJitter(run, &values);
   AddTipSpeed(run, fps, &values);
   AddTimings(run, &values);
+  AddFaultMetrics(run, &metrics);
   metrics.output_hash = OutputHash(run);
   return metrics;
 }

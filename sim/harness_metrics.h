@@ -35,6 +35,15 @@
 //  stage_ms_{p50,p95,max}.STAGE     per stage
 //  latency_ms_{p50,p95,max}  capture to pose (deterministic: the Track call)
 //  counters_total.NAME, counters_per_frame_{mean,max}.NAME  deterministic work
+//  fault_frames           frames inside any fault's range (sim/faults.h)
+//  fault_recovery_frames_max  per fault, scenario frames from its RecoveryStart() to
+//                         its recovery frame: the first tracked frame not lost with a
+//                         tip error below kRecoveredTipErrorMm (to the end if none);
+//                         0 without faults
+//  faults_unrecovered     faults without a recovery frame
+//  fault_frames_lost      lost tracked frames from a fault's first frame to its recovery
+//  tip_error_mm_after_faults_mean  the tip error mean of scored frames from the last
+//                         recovery on (every scored frame without faults)
 // Percentiles interpolate linearly between order statistics (p50 = the median);
 // a statistic of no samples is NaN (null in JSON; a criterion on it fails).
 //
@@ -52,6 +61,10 @@
 #include "sim/harness.h"
 
 namespace handloop::sim {
+
+// The tip error under which a tracker has recovered from a fault: the widest bound of
+// the paper's table 1.
+inline constexpr double kRecoveredTipErrorMm = 30.0;
 
 struct FrameScore {
   bool scored = false;

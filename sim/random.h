@@ -22,6 +22,7 @@ enum class RandomStream : std::uint32_t {
   kMotionRandomWalk = 6,      // scenario random walks: frame = knot, index = DOF, sub = walk
   kCameraPath = 7,            // egocentric camera yaw drift: frame = knot
   kDatasetItem = 8,           // dataset items: frame = item, index = block, sub = item >> 32
+  kFaults = 9,                // injected faults: frame, index = pixel block, sub = fault
 };
 
 // 128 random bits of (seed, stream, frame, index, sub_index).

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "sim/camera.h"
+#include "sim/faults.h"
 #include "sim/hand_pose.h"
 #include "sim/hand_skeleton.h"
 #include "sim/mesh_generator.h"
@@ -171,6 +172,7 @@ struct Scenario {
   std::map<std::string, std::string> tracker;  // opaque KEY=VALUE, checked by the tracker
   std::map<std::string, SourceLocation> tracker_lines;
   std::vector<Criterion> criteria;
+  std::vector<Fault> faults;  // in file order (sim/faults.h)
   bool expect_pass = true;
 
   // Frames at t_i = i / fps for every t_i < duration_s.

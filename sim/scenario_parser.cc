@@ -51,7 +51,7 @@ class Parser {
 Scenario Parser::Parse(const YamlField& root) {
   if (!root.IsMap()) root.Fail("a scenario must be a YAML map of keys");
   root.ExpectMap({"name", "description", "seed", "fps", "duration_s", "hand", "camera", "sensor",
-                  "scene", "motion", "tracker", "criteria", "expect"});
+                  "scene", "motion", "tracker", "criteria", "faults", "expect"});
   Scenario scenario;
   scenario.source = {root.file(), 0};
   const YamlField name = root.Required("name");
@@ -81,6 +81,9 @@ Scenario Parser::Parse(const YamlField& root) {
     }
   }
   if (auto field = root.Get("criteria")) ParseCriteria(*field, &scenario.criteria);
+  if (auto field = root.Get("faults")) {
+    internal::ParseFaults(*field, scenario.FrameCount(), &scenario.faults);
+  }
   if (auto field = root.Get("expect"))
     scenario.expect_pass = field->Choice({"pass", "fail"}) == "pass";
   return scenario;

@@ -74,6 +74,36 @@ if(NOT HANDLOOP_SANITIZE)
         --baseline ${PROJECT_SOURCE_DIR}/scenarios/baselines/report.json)
     set_tests_properties(scenario.${scenario_name} PROPERTIES LABELS scenario TIMEOUT 300)
   endforeach()
+  # Fault injection (scenarios/faults/, sim/faults.h): not in the regression suite nor
+  # its baseline; each test fails on its recovery criteria.
+  file(GLOB fault_scenario_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/scenarios/faults/*.yaml)
+  foreach(scenario_file IN LISTS fault_scenario_files)
+    get_filename_component(scenario_name ${scenario_file} NAME_WE)
+    add_test(NAME scenario.faults.${scenario_name}
+      COMMAND handloop run ${scenario_file}
+        --report ${PROJECT_BINARY_DIR}/scenario_reports/faults/${scenario_name} --overwrite)
+    set_tests_properties(scenario.faults.${scenario_name} PROPERTIES LABELS scenario TIMEOUT 300)
+  endforeach()
+endif()
+
+# Crash safety (label integration): handloop dataset and suite killed with SIGKILL at
+# seeded random moments and restarted.
+add_executable(crash_safety_test ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/crash_safety_test.cc)
+target_include_directories(crash_safety_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(crash_safety_test PRIVATE handloop_sim GTest::gtest_main
+  nlohmann_json::nlohmann_json opencv_imgcodecs)
+target_compile_definitions(crash_safety_test PRIVATE HANDLOOP_CLI="$<TARGET_FILE:handloop>")
+add_dependencies(crash_safety_test handloop)
+gtest_discover_tests(crash_safety_test DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration
+  TIMEOUT 300)
+
+# A short soak (label integration; the 20,000-frame one is run by hand, sim/HARNESS.md):
+# memory must stay flat over 600 frames.
+if(NOT HANDLOOP_SANITIZE)
+  add_test(NAME soak.short
+    COMMAND handloop soak ${PROJECT_SOURCE_DIR}/scenarios/soak/soak.yaml --frames 600
+      --report ${PROJECT_BINARY_DIR}/soak_short --overwrite)
+  set_tests_properties(soak.short PROPERTIES LABELS integration TIMEOUT 300)
 endif()
 
 # find_package(handloop) from an installed tree, in a project of its own. Not in a

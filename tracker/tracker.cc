@@ -314,14 +314,22 @@ TrackResult Tracker::Track(const cv::Mat& depth, double timestamp_s) {
   if (depth.type() != CV_16UC1) {
     throw std::invalid_argument("Tracker::Track: the depth frame must be CV_16UC1 (16-bit mm)");
   }
-  if (depth.cols != s.intrinsics.width || depth.rows != s.intrinsics.height) {
-    throw std::invalid_argument("Tracker::Track: the depth frame is " + std::to_string(depth.cols) +
-                                " x " + std::to_string(depth.rows) + ", the intrinsics say " +
-                                std::to_string(s.intrinsics.width) + " x " +
-                                std::to_string(s.intrinsics.height));
-  }
   if (!std::isfinite(timestamp_s)) {
     throw std::invalid_argument("Tracker::Track: the timestamp is not finite");
+  }
+  // A frame of another size is a sensor fault (a mode switch, a corrupt transfer), not
+  // a caller's bug: nothing in it can be trusted, so it is lost with the last pose
+  // held, and the next frame of the right size re-initializes from its depth.
+  if (depth.cols != s.intrinsics.width || depth.rows != s.intrinsics.height) {
+    s.lost = true;
+    s.bad_frames = 0;
+    TrackResult result;
+    result.pose = s.previous;
+    result.has_pose = s.has_pose;
+    result.keypoints = ForwardKinematics(s.model.skeleton, result.pose).Keypoints();
+    result.hand_scales = s.scales;
+    ++s.frames;
+    return result;
   }
   const Clock::time_point start = Clock::now();
   TrackResult result;

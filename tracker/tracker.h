@@ -99,9 +99,10 @@ class Tracker {
   // depth: CV_16UC1 of the intrinsics' size, mm, 0 (or any value outside the working
   // volume, e.g. the DepthSense codes) = no data. timestamp: seconds, finite; only
   // recorded (the particles extrapolate per frame). Throws std::invalid_argument
-  // naming the problem for an empty image, another type or size, or a timestamp that
-  // is not finite; a frame without a hand (all zero) is not an error: status lost.
-  // The pose is always finite.
+  // naming the problem for an empty image, another type, or a timestamp that is not
+  // finite. Neither a frame without a hand (all zero) nor one of another size (a
+  // sensor fault) is an error: status lost, the last pose held, and the next usable
+  // frame re-initializes from depth. The pose is always finite.
   TrackResult Track(const cv::Mat& depth, double timestamp_s);
 
   // Forgets the motion: the next frame initializes. Keeps a fitted hand model.

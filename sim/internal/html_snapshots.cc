@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "sim/faults.h"
 #include "sim/internal/html_text.h"
 #include "sim/preview.h"
 
@@ -67,8 +68,14 @@ FrameRecapturer::FrameRecapturer(const Scenario& scenario, const HandRig& rig, i
               threads) {}
 
 const CapturedFrame& FrameRecapturer::Capture(int frame) {
-  camera_.Capture([this](double t) { return scene_.At(t); }, static_cast<std::uint32_t>(frame),
-                  scenario_.FrameTime(frame), &captured_);
+  const auto scene_at = [this, frame](double t) {
+    SceneState scene = scene_.At(t);
+    ApplySceneFaults(scenario_.faults, frame, &scene);
+    return scene;
+  };
+  camera_.Capture(scene_at, static_cast<std::uint32_t>(frame), scenario_.FrameTime(frame),
+                  &captured_);
+  ApplySensorFaults(scenario_.faults, scenario_.seed, frame, &captured_.sensor);
   return captured_;
 }
 
@@ -163,8 +170,16 @@ std::vector<Snapshot> MakeSnapshots(const Scenario& scenario, const HandRig& rig
   FrameRecapturer recapturer(scenario, rig, threads);
   for (const int frame : frames) {
     const CapturedFrame& captured = recapturer.Capture(frame);
-    snapshots.push_back(
-        DrawFrame(result, frame, captured.sensor.depth, scenario.camera.intrinsics));
+    // A faulty frame of another size (sim/faults.h) is shown at the camera's.
+    const CameraIntrinsics& intrinsics = scenario.camera.intrinsics;
+    const cv::Size size(intrinsics.width, intrinsics.height);
+    cv::Mat depth = captured.sensor.depth;
+    if (depth.empty()) {
+      depth = cv::Mat::zeros(size, CV_16UC1);
+    } else if (depth.size() != size) {
+      cv::resize(captured.sensor.depth, depth, size, 0.0, 0.0, cv::INTER_NEAREST);
+    }
+    snapshots.push_back(DrawFrame(result, frame, depth, intrinsics));
     snapshots.back().truth_matches =
         captured.truth.keypoints_camera == result.run.frames.at(frame).truth;
   }

@@ -68,6 +68,9 @@ SensorProfile ParseSensorProfile(const YamlField& field, const std::filesystem::
 // The `motion` map.
 void ParseMotion(const YamlField& field, const ScenarioContext& context, ScenarioMotion* motion);
 
+// The `faults` list (or one map); frames must lie in [0, frame_count).
+void ParseFaults(const YamlField& field, int frame_count, std::vector<Fault>* faults);
+
 }  // namespace handloop::sim::internal
 
 #endif  // HANDLOOP_SIM_INTERNAL_SCENARIO_FIELDS_H_

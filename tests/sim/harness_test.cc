@@ -229,6 +229,85 @@ TEST(HarnessTest, LossEventsAndRecoveryAreCountedInFrames) {
   EXPECT_EQ(Metric(result, "tip_error_mm_max"), 0.0);  // lost frames keep the oracle's pose
 }
 
+// Records what reaches it: the size and valid pixels of every depth frame.
+class RecordingTracker : public TrackerUnderTest {
+ public:
+  RecordingTracker(const Scenario& scenario, std::string script)
+      : scripted_(BoxRig(), scenario, std::move(script)) {}
+  TrackerOutput Track(const cv::Mat& depth, double timestamp_s) override {
+    sizes.push_back(depth.size());
+    valid.push_back(cv::countNonZero(depth));
+    return scripted_.Track(depth, timestamp_s);
+  }
+  std::vector<std::string> StageNames() const override { return {}; }
+  std::vector<std::string> CounterNames() const override { return scripted_.CounterNames(); }
+  std::string Description() const override { return "recording (test only)"; }
+  std::vector<cv::Size> sizes;
+  std::vector<int> valid;
+
+ private:
+  testing::ScriptedStatusTracker scripted_;
+};
+
+TEST(HarnessTest, FaultsReachTheTrackerAndRecoveryIsCounted) {
+  const Scenario scenario =
+      ParseScenario(ShortScenario(kAccuracyCriteria,
+                                  "faults:\n"
+                                  "  - {kind: zero_frame, frame: 10}\n"
+                                  "  - {kind: wrong_size, frame: 15, width: 160, height: 120}\n"
+                                  "  - {kind: drop, frames: [20, 22]}\n"),
+                    "short.yaml");
+  // Calls are frames until the drop; call 20 is frame 23. Lost on 10, 11 and 15.
+  std::string script(27, 't');
+  for (int call : {10, 11, 15}) script[call] = 'l';
+  script[12] = script[16] = 'r';
+  RecordingTracker* recorder = nullptr;
+  const ScenarioResult result = Evaluate(scenario, [&](const Scenario& s) {
+    auto tracker = std::make_unique<RecordingTracker>(s, script);
+    recorder = tracker.get();
+    return tracker;
+  });
+  ASSERT_NE(recorder, nullptr);
+  ASSERT_EQ(recorder->sizes.size(), 27u);  // 30 frames, 3 dropped: never passed
+  EXPECT_EQ(recorder->valid[10], 0);
+  EXPECT_GT(recorder->valid[9], 0);
+  EXPECT_EQ(recorder->sizes[15], cv::Size(160, 120));
+  EXPECT_EQ(recorder->sizes[14], cv::Size(320, 240));
+  EXPECT_EQ(Metric(result, "frames_dropped_sensor"), 3);
+  EXPECT_EQ(Metric(result, "fault_frames"), 1 + 1 + 3);
+  EXPECT_EQ(Metric(result, "fault_frames_lost"), 3);
+  // Zero frame: recovery counted from 11, recovered on 12; wrong size: from 16, on 16;
+  // drop: from 23, on 23.
+  EXPECT_EQ(Metric(result, "fault_recovery_frames_max"), 1);
+  EXPECT_EQ(Metric(result, "faults_unrecovered"), 0);
+  EXPECT_EQ(Metric(result, "tip_error_mm_after_faults_mean"), 0.0);
+}
+
+TEST(HarnessTest, TeleportMovesTheTruthAndATrackerThatMissesItNeverRecovers) {
+  const Scenario clean = ParseScenario(ShortScenario(kAccuracyCriteria), "short.yaml");
+  const Scenario jumped =
+      ParseScenario(ShortScenario(kAccuracyCriteria,
+                                  "faults:\n  - {kind: teleport, frame: 12, offset_mm: "
+                                  "[90, 0, 0]}\n"),
+                    "short.yaml");
+  // The oracle follows the scenario's motion, not the fault: 90 mm off from frame 12.
+  const auto oracle = [](const Scenario& s) {
+    return std::make_unique<testing::OracleTracker>(BoxRig(), s);
+  };
+  const ScenarioResult a = Evaluate(clean, oracle);
+  const ScenarioResult b = Evaluate(jumped, oracle);
+  for (int i = 0; i < 30; ++i) {
+    const Eigen::Vector3d moved = b.run.frames[i].truth[0] - a.run.frames[i].truth[0];
+    EXPECT_NEAR(moved.x(), i >= 12 ? 90.0 : 0.0, 1e-9) << i;
+    EXPECT_NEAR(b.metrics.frames[i].tip_error_mm, i >= 12 ? 90.0 : 0.0, 1e-6) << i;
+  }
+  EXPECT_EQ(Metric(b, "faults_unrecovered"), 1);
+  EXPECT_EQ(Metric(b, "fault_recovery_frames_max"), 30 - 12);
+  EXPECT_TRUE(std::isnan(Metric(b, "tip_error_mm_after_faults_mean")));
+  EXPECT_EQ(Metric(a, "fault_recovery_frames_max"), 0);
+  EXPECT_EQ(Metric(a, "tip_error_mm_after_faults_mean"), Metric(a, "tip_error_mm_mean"));
+}
+
 TEST(HarnessTest, OutputHashIsTheSameAcrossRunsAndThreadCounts) {
   const Scenario scenario = ParseScenario(
       ShortScenario(kAccuracyCriteria, "scene: {planes: [{distance_mm: 600}]}\n"), "short.yaml");

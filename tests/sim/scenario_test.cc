@@ -223,6 +223,32 @@ TEST(ScenarioTest, BadInputIsRefusedWithFileLineAndKey) {
        "bad.yaml:6:", "rotation_deg"},
       {"occluder without a path", Minimal("scene:\n  occluders:\n    - {shape: sphere}\n"),
        "bad.yaml:8:", "position_mm, path, keyframes"},
+      {"unknown fault kind", Minimal("faults:\n  - {kind: fire, frame: 3}\n"),
+       "bad.yaml:7:", "faults[0].kind"},
+      {"fault key of another kind",
+       Minimal("faults:\n  - {kind: zero_frame, frame: 3, fraction: 0.5}\n"),
+       "bad.yaml:7:", "fraction"},
+      {"unknown fault key", Minimal("faults:\n  - {kind: drop, frame: 3, colour: 1}\n"),
+       "bad.yaml:7:", "colour"},
+      {"fault after the last frame", Minimal("faults:\n  - {kind: drop, frames: [10, 60]}\n"),
+       "bad.yaml:7:", "faults[0].frames"},
+      {"fault frames backwards", Minimal("faults:\n  - {kind: drop, frames: [10, 5]}\n"),
+       "bad.yaml:7:", "faults[0].frames"},
+      {"fault without frames", Minimal("faults:\n  - {kind: zero_frame}\n"),
+       "bad.yaml:7:", "frame, frames"},
+      {"fault with frame and frames",
+       Minimal("faults:\n  - {kind: zero_frame, frame: 1, frames: [1, 2]}\n"),
+       "bad.yaml:7:", "frame, frames"},
+      {"teleport over a range",
+       Minimal("faults:\n  - {kind: teleport, frames: [1, 2], offset_mm: [1, 0, 0]}\n"),
+       "bad.yaml:7:", "faults[0].frames"},
+      {"teleport without an offset", Minimal("faults:\n  - {kind: teleport, frame: 1}\n"),
+       "bad.yaml:7:", "offset_mm"},
+      {"drop probability out of range",
+       Minimal("faults:\n  - {kind: drop, frame: 1, probability: 1.5}\n"),
+       "bad.yaml:7:", "probability"},
+      {"wrong size of zero width", Minimal("faults:\n  - {kind: wrong_size, frame: 1, width: 0}\n"),
+       "bad.yaml:7:", "width"},
       {"box with a radius",
        Minimal("scene:\n  occluders:\n    - {shape: box, radius_mm: 3, position_mm: [0, 0, 1]}\n"),
        "bad.yaml:8:", "radius_mm"},
@@ -233,6 +259,35 @@ TEST(ScenarioTest, BadInputIsRefusedWithFileLineAndKey) {
     EXPECT_EQ(message.rfind(bad.location, 0), 0u) << message;
     EXPECT_THAT(message, HasSubstr(bad.key));
   }
+}
+
+TEST(ScenarioTest, FaultsParseWithDefaultsInFileOrder) {
+  const Scenario scenario = ParseScenario(
+      Minimal("faults:\n"
+              "  - {kind: drop, frames: [5, 9]}\n"
+              "  - {kind: invalid_pixels, frames: [10, 19], fraction: 0.25, block_px: 4}\n"
+              "  - {kind: zero_frame, frame: 20}\n"
+              "  - {kind: wrong_size, frame: 21, width: 640, height: 480}\n"
+              "  - {kind: teleport, frame: 30, offset_mm: [90, -10, 5]}\n"),
+      "faults.yaml");
+  ASSERT_EQ(scenario.faults.size(), 5u);
+  const std::vector<Fault>& f = scenario.faults;
+  EXPECT_EQ(f[0].kind, FaultKind::kDrop);
+  EXPECT_EQ(f[0].first_frame, 5);
+  EXPECT_EQ(f[0].last_frame, 9);
+  EXPECT_EQ(f[0].probability, 1.0);
+  EXPECT_EQ(f[1].kind, FaultKind::kInvalidPixels);
+  EXPECT_EQ(f[1].fraction, 0.25);
+  EXPECT_EQ(f[1].block_px, 4);
+  EXPECT_EQ(f[2].kind, FaultKind::kZeroFrame);
+  EXPECT_EQ(f[2].first_frame, 20);
+  EXPECT_EQ(f[2].last_frame, 20);
+  EXPECT_EQ(f[3].width, 640);
+  EXPECT_EQ(f[3].height, 480);
+  EXPECT_EQ(f[4].kind, FaultKind::kTeleport);
+  EXPECT_EQ(f[4].offset_mm, Eigen::Vector3d(90, -10, 5));
+  for (size_t i = 0; i < f.size(); ++i) EXPECT_EQ(f[i].index, static_cast<int>(i));
+  EXPECT_TRUE(ParseScenario(Minimal(), "none.yaml").faults.empty());
 }
 
 TEST(ScenarioTest, MissingFileAndRelativePaths) {

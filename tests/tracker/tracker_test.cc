@@ -33,6 +33,26 @@ TEST(TrackerTest, InitializesFromDepthAlone) {
   }
 }
 
+// A frame of another size mid-sequence (a sensor fault) is lost with the pose held,
+// never an exception, and the next frame of the right size re-initializes from depth.
+TEST(TrackerTest, FrameOfAnotherSizeIsLostAndRecovers) {
+  const sim::SceneState scene = NamedPoseScene("open", 30, 380, 0.0);
+  const FrameSequence sequence = Interpolated(scene, scene, 3);
+  Tracker tracker(CameraIntrinsics(), DepthOnlyConfig());
+  const TrackResult first = tracker.Track(sequence.depth[0], 0.0);
+  ASSERT_TRUE(first.has_pose);
+  for (const cv::Size size : {cv::Size(160, 120), cv::Size(640, 480), cv::Size(320, 1)}) {
+    const TrackResult wrong = tracker.Track(cv::Mat::zeros(size, CV_16UC1), 1.0 / 60);
+    EXPECT_EQ(wrong.status, TrackingStatus::kLost) << size;
+    EXPECT_TRUE(wrong.has_pose);
+    for (int dof = 0; dof < kNumDofs; ++dof) EXPECT_EQ(wrong.pose[dof], first.pose[dof]);
+    for (const auto& k : wrong.keypoints) EXPECT_TRUE(k.allFinite());
+  }
+  const TrackResult again = tracker.Track(sequence.depth[1], 2.0 / 60);
+  EXPECT_EQ(again.status, TrackingStatus::kReinitialized);
+  EXPECT_LT(MeanFingertipError(again.keypoints, sequence.truth[1]), 15.0);
+}
+
 TEST(TrackerTest, TracksAMotion) {
   sim::SceneState from = NamedPoseScene("open", 40, 420, 0.1);
   sim::SceneState to = NamedPoseScene("tiger_grasp", -10, 360, -0.3);
@@ -176,7 +196,6 @@ TEST(TrackerTest, RefusesBadFramesAndIntrinsics) {
   refuses(cv::Mat(), 0.0, "empty");
   refuses(cv::Mat::zeros(240, 320, CV_32FC1), 0.0, "CV_16UC1");
   refuses(cv::Mat::zeros(240, 320, CV_16UC3), 0.0, "CV_16UC1");
-  refuses(cv::Mat::zeros(120, 160, CV_16UC1), 0.0, "160 x 120");
   refuses(cv::Mat::zeros(240, 320, CV_16UC1), std::nan(""), "timestamp");
 
   // An all-zero frame and one of DepthSense codes only are no hand: lost, finite.

@@ -35,6 +35,7 @@ Command AddTrainForestCommand(CLI::App& parent);
 Command AddMergeForestCommand(CLI::App& parent);
 Command AddEvalForestCommand(CLI::App& parent);
 Command AddAblationCommand(CLI::App& parent);
+Command AddSoakCommand(CLI::App& parent);
 
 // The tracker's KEY=VALUE settings as a help footer (run, suite, track).
 void AddTrackerKeysFooter(CLI::App* app);

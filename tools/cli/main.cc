@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
       AddRunCommand(app),         AddSuiteCommand(app),       AddMergeCommand(app),
       AddCompareCommand(app),     AddTrackCommand(app),       AddDatasetCommand(app),
       AddTrainForestCommand(app), AddMergeForestCommand(app), AddEvalForestCommand(app),
-      AddAblationCommand(app)};
+      AddAblationCommand(app),    AddSoakCommand(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& help) {

@@ -145,8 +145,11 @@ int RenderScenario(const CLI::App& app, const std::string& file, const SceneOpti
   job.intrinsics = scenario.camera.intrinsics;
   job.threads = scene.threads;
   job.scene_at = [motion](double time) { return motion.At(time); };
+  job.faults = scenario.faults;
   for (int i = 0; i < scenario.FrameCount(); ++i) {
-    job.frames.push_back({scenario.name, motion.At(scenario.FrameTime(i))});
+    sim::SceneState at = motion.At(scenario.FrameTime(i));
+    sim::ApplySceneFaults(scenario.faults, i, &at);
+    job.frames.push_back({scenario.name, at});
   }
   return RunJob(std::move(job), scene);
 }

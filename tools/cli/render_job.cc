@@ -275,7 +275,13 @@ void WriteRenderJob(const RenderJob& job, const StagedDirectory& output) {
   for (int index = 0; index < static_cast<int>(job.frames.size()); ++index) {
     const std::string name = FrameFileName(index);
     if (job.scene_at) {
-      camera.Capture(job.scene_at, static_cast<std::uint32_t>(index), index / job.fps, &captured);
+      const auto scene_at = [&job, index](double t) {
+        sim::SceneState scene = job.scene_at(t);
+        sim::ApplySceneFaults(job.faults, index, &scene);
+        return scene;
+      };
+      camera.Capture(scene_at, static_cast<std::uint32_t>(index), index / job.fps, &captured);
+      sim::ApplySensorFaults(job.faults, job.seed, index, &captured.sensor);
     } else {
       camera.Capture(job.frames[index].scene, static_cast<std::uint32_t>(index), index / job.fps,
                      &captured);

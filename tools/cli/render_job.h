@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "sim/camera.h"
+#include "sim/faults.h"
 #include "sim/hand_frame_renderer.h"
 #include "sim/hand_rig.h"
 #include "sim/sensor_parameters.h"
@@ -70,6 +71,8 @@ struct RenderJob {
   // scene_at around time i / fps, exactly as the closed loop captures it; frames[i]
   // then holds the scene at that time (for frames.jsonl).
   sim::SimulatedCamera::SceneAt scene_at;
+  // A scenario's faults (sim/faults.h), applied to scene_at's frames as the loop does.
+  std::vector<sim::Fault> faults;
   bool contact_sheet = false;  // also write contact_sheet.png: every preview, captioned
   bool sensor_sheet = false;   // also write sensor_sheet.png: frame 0 through each profile
 };

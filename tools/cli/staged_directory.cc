@@ -1,6 +1,10 @@
 #include "tools/cli/staged_directory.h"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <string>
 
 #include "sim/input_error.h"
 
@@ -22,6 +26,25 @@ fs::path NormalizedTarget(const fs::path& target) {
   return normalized;
 }
 
+// Removes staging directories of this target left by processes that no longer run
+// (killed before they could commit or clean up): they are never complete outputs.
+void RemoveStaleStaging(const fs::path& parent, const std::string& prefix) {
+  std::error_code error;
+  for (const fs::directory_entry& entry : fs::directory_iterator(parent, error)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(prefix, 0) != 0) continue;
+    const std::string pid_text = name.substr(prefix.size());
+    if (pid_text.empty() || pid_text.find_first_not_of("0123456789") != std::string::npos) {
+      continue;
+    }
+    const long pid = std::stol(pid_text);
+    if (pid <= 0 || pid == getpid()) continue;
+    if (kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // alive, or unknown
+    std::error_code ignored;
+    fs::remove_all(entry.path(), ignored);
+  }
+}
+
 }  // namespace
 
 StagedDirectory::StagedDirectory(const fs::path& target, bool overwrite)
@@ -41,6 +64,7 @@ StagedDirectory::StagedDirectory(const fs::path& target, bool overwrite)
     throw sim::InputError("output '" + target.string() + "': cannot create " + parent.string() +
                           ": " + error.message());
   }
+  RemoveStaleStaging(parent, "." + target_.filename().string() + ".partial-");
   const std::string suffix = "-" + std::to_string(getpid());
   staging_ = parent / ("." + target_.filename().string() + ".partial" + suffix);
   backup_ = parent / ("." + target_.filename().string() + ".replaced" + suffix);
