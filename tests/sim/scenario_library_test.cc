@@ -433,5 +433,35 @@ TEST(ScenarioLibraryTest, EgocentricWalkMovesTheCamera) {
   EXPECT_GE(travel, 10.0);
 }
 
+// The fault scenarios (scenarios/faults/, issue 7): each parses, injects at least one
+// fault, stays short, and gates on recovery.
+TEST(ScenarioLibraryTest, FaultScenariosInjectFaultsAndGateOnRecovery) {
+  std::set<FaultKind> kinds;
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(kLibrary / "faults")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    SCOPED_TRACE(entry.path().string());
+    const Scenario scenario = LoadScenario(entry.path());
+    EXPECT_EQ(scenario.name, entry.path().stem().string());
+    EXPECT_TRUE(scenario.expect_pass);
+    EXPECT_LE(scenario.FrameCount(), 300);
+    ASSERT_FALSE(scenario.faults.empty());
+    for (const Fault& fault : scenario.faults) kinds.insert(fault.kind);
+    std::set<std::string> gated;
+    for (const Criterion& criterion : scenario.criteria) {
+      if (!criterion.optional.value_or(IsWallClockMetric(criterion.metric))) {
+        gated.insert(criterion.metric);
+      }
+    }
+    for (const char* metric : {"faults_unrecovered", "fault_recovery_frames_max",
+                               "fault_frames_lost", "tip_error_mm_after_faults_mean"}) {
+      EXPECT_TRUE(gated.count(metric)) << metric;
+    }
+  }
+  EXPECT_EQ(files, 5);
+  EXPECT_EQ(kinds.size(), 5u);  // every kind of fault
+}
+
 }  // namespace
 }  // namespace handloop::sim
