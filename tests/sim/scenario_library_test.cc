@@ -43,12 +43,13 @@ constexpr double kFastP95 = 0.9;  // m/s
 // Slow variants sit near the recordings' typical speeds: moving, but well below fast.
 constexpr double kSlowP95Min = 0.2;
 
-const std::vector<std::string> kDexterSequences = {"adbadd", "fingercount", "fingerwave",
-                                                   "flexex1", "pinch", "random", "tigergrasp"};
+const std::vector<std::string> kDexterSequences = {"adbadd", "fingercount", "fingerwave", "flexex1",
+                                                   "pinch",  "random",      "tigergrasp"};
 const std::vector<std::string> kSpecialScenarios = {
-    "fast_rotation", "occlusion_object", "self_occlusion_side_view", "egocentric_walk",
-    "exit_reenter",  "distance_sweep",   "small_hand",               "large_hand",
-    "harsh_noise",   "cold_start_fist"};
+    "fast_rotation",   "occlusion_object", "self_occlusion_side_view",
+    "egocentric_walk", "exit_reenter",     "distance_sweep",
+    "small_hand",      "large_hand",       "harsh_noise",
+    "cold_start_fist"};
 
 std::vector<fs::path> LibraryFiles() {
   std::vector<fs::path> files;
@@ -427,8 +428,8 @@ TEST(ScenarioLibraryTest, EgocentricWalkMovesTheCamera) {
   const Eigen::Vector3d start = scene.WorldFromCameraAt(0.0).translation();
   double travel = 0.0;
   for (int frame = 0; frame < scene.frame_count(); ++frame) {
-    travel = std::max(travel,
-                      (scene.WorldFromCameraAt(scene.FrameTime(frame)).translation() - start).norm());
+    travel = std::max(
+        travel, (scene.WorldFromCameraAt(scene.FrameTime(frame)).translation() - start).norm());
   }
   EXPECT_GE(travel, 10.0);
 }
