@@ -229,24 +229,30 @@ TEST(HarnessTest, LossEventsAndRecoveryAreCountedInFrames) {
   EXPECT_EQ(Metric(result, "tip_error_mm_max"), 0.0);  // lost frames keep the oracle's pose
 }
 
-// Records what reaches it: the size and valid pixels of every depth frame.
+// What reached a RecordingTracker: kept by the test, since the run's tracker is gone
+// when EvaluateScenario returns.
+struct SeenFrames {
+  std::vector<cv::Size> sizes;
+  std::vector<int> valid;  // non-zero pixels
+};
+
+// The scripted tracker, recording the size and valid pixels of every depth frame.
 class RecordingTracker : public TrackerUnderTest {
  public:
-  RecordingTracker(const Scenario& scenario, std::string script)
-      : scripted_(BoxRig(), scenario, std::move(script)) {}
+  RecordingTracker(const Scenario& scenario, std::string script, SeenFrames* seen)
+      : scripted_(BoxRig(), scenario, std::move(script)), seen_(seen) {}
   TrackerOutput Track(const cv::Mat& depth, double timestamp_s) override {
-    sizes.push_back(depth.size());
-    valid.push_back(cv::countNonZero(depth));
+    seen_->sizes.push_back(depth.size());
+    seen_->valid.push_back(cv::countNonZero(depth));
     return scripted_.Track(depth, timestamp_s);
   }
   std::vector<std::string> StageNames() const override { return {}; }
   std::vector<std::string> CounterNames() const override { return scripted_.CounterNames(); }
   std::string Description() const override { return "recording (test only)"; }
-  std::vector<cv::Size> sizes;
-  std::vector<int> valid;
 
  private:
   testing::ScriptedStatusTracker scripted_;
+  SeenFrames* seen_;
 };
 
 TEST(HarnessTest, FaultsReachTheTrackerAndRecoveryIsCounted) {
@@ -261,18 +267,15 @@ TEST(HarnessTest, FaultsReachTheTrackerAndRecoveryIsCounted) {
   std::string script(27, 't');
   for (int call : {10, 11, 15}) script[call] = 'l';
   script[12] = script[16] = 'r';
-  RecordingTracker* recorder = nullptr;
+  SeenFrames seen;
   const ScenarioResult result = Evaluate(scenario, [&](const Scenario& s) {
-    auto tracker = std::make_unique<RecordingTracker>(s, script);
-    recorder = tracker.get();
-    return tracker;
+    return std::make_unique<RecordingTracker>(s, script, &seen);
   });
-  ASSERT_NE(recorder, nullptr);
-  ASSERT_EQ(recorder->sizes.size(), 27u);  // 30 frames, 3 dropped: never passed
-  EXPECT_EQ(recorder->valid[10], 0);
-  EXPECT_GT(recorder->valid[9], 0);
-  EXPECT_EQ(recorder->sizes[15], cv::Size(160, 120));
-  EXPECT_EQ(recorder->sizes[14], cv::Size(320, 240));
+  ASSERT_EQ(seen.sizes.size(), 27u);  // 30 frames, 3 dropped: never passed
+  EXPECT_EQ(seen.valid[10], 0);
+  EXPECT_GT(seen.valid[9], 0);
+  EXPECT_EQ(seen.sizes[15], cv::Size(160, 120));
+  EXPECT_EQ(seen.sizes[14], cv::Size(320, 240));
   EXPECT_EQ(Metric(result, "frames_dropped_sensor"), 3);
   EXPECT_EQ(Metric(result, "fault_frames"), 1 + 1 + 3);
   EXPECT_EQ(Metric(result, "fault_frames_lost"), 3);
