@@ -62,6 +62,10 @@ Outcome RunAndKill(const std::vector<std::string>& arguments, double after_s, co
   argv.push_back(nullptr);
   const Clock::time_point start = Clock::now();
   const pid_t pid = fork();
+  if (pid < 0) {
+    ADD_FAILURE() << "fork failed";
+    return {};
+  }
   if (pid == 0) {
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     if (fd >= 0) {
@@ -152,7 +156,8 @@ void ExpectDatasetConsistent(const fs::path& dir) {
         ++lines;
         ASSERT_TRUE(json::accept(line)) << line;
         if (path.parent_path() != "manifest") continue;
-        for (const auto& [key, entry] : json::parse(line).items()) {
+        const json listed = json::parse(line);  // outlives the loop over its items
+        for (const auto& [key, entry] : listed.items()) {
           if (!entry.is_object()) continue;
           const fs::path file = dir / entry.at("path").get<std::string>();
           ASSERT_TRUE(fs::exists(file)) << file << " is listed but absent";
@@ -261,7 +266,7 @@ TEST_F(CrashSafetyTest, KilledSuiteLeavesReportsAbsentOrWhole) {
     std::ofstream(scenarios / (std::string(name) + ".yaml"))
         << "name: " << name << "\nduration_s: 0.3\ntracker: {mode: depth_only}\n"
         << "motion:\n  keyframes:\n    - {t: 0, pose: open, position_mm: [0, 60, 400]}\n"
-        << "    - {t: 0.5, pose: relaxed}\n";
+        << "    - {t: 0.3, pose: relaxed}\n";
   }
   const fs::path log = root_ / "log.txt";
   auto suite = [&](const fs::path& report, const fs::path& junit) {
