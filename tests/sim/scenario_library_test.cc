@@ -43,12 +43,13 @@ constexpr double kFastP95 = 0.9;  // m/s
 // Slow variants sit near the recordings' typical speeds: moving, but well below fast.
 constexpr double kSlowP95Min = 0.2;
 
-const std::vector<std::string> kDexterSequences = {"adbadd", "fingercount", "fingerwave",
-                                                   "flexex1", "pinch", "random", "tigergrasp"};
+const std::vector<std::string> kDexterSequences = {"adbadd", "fingercount", "fingerwave", "flexex1",
+                                                   "pinch",  "random",      "tigergrasp"};
 const std::vector<std::string> kSpecialScenarios = {
-    "fast_rotation", "occlusion_object", "self_occlusion_side_view", "egocentric_walk",
-    "exit_reenter",  "distance_sweep",   "small_hand",               "large_hand",
-    "harsh_noise",   "cold_start_fist"};
+    "fast_rotation",   "occlusion_object", "self_occlusion_side_view",
+    "egocentric_walk", "exit_reenter",     "distance_sweep",
+    "small_hand",      "large_hand",       "harsh_noise",
+    "cold_start_fist"};
 
 std::vector<fs::path> LibraryFiles() {
   std::vector<fs::path> files;
@@ -427,10 +428,40 @@ TEST(ScenarioLibraryTest, EgocentricWalkMovesTheCamera) {
   const Eigen::Vector3d start = scene.WorldFromCameraAt(0.0).translation();
   double travel = 0.0;
   for (int frame = 0; frame < scene.frame_count(); ++frame) {
-    travel = std::max(travel,
-                      (scene.WorldFromCameraAt(scene.FrameTime(frame)).translation() - start).norm());
+    travel = std::max(
+        travel, (scene.WorldFromCameraAt(scene.FrameTime(frame)).translation() - start).norm());
   }
   EXPECT_GE(travel, 10.0);
+}
+
+// The fault scenarios (scenarios/faults/, issue 7): each parses, injects at least one
+// fault, stays short, and gates on recovery.
+TEST(ScenarioLibraryTest, FaultScenariosInjectFaultsAndGateOnRecovery) {
+  std::set<FaultKind> kinds;
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(kLibrary / "faults")) {
+    if (entry.path().extension() != ".yaml") continue;
+    ++files;
+    SCOPED_TRACE(entry.path().string());
+    const Scenario scenario = LoadScenario(entry.path());
+    EXPECT_EQ(scenario.name, entry.path().stem().string());
+    EXPECT_TRUE(scenario.expect_pass);
+    EXPECT_LE(scenario.FrameCount(), 300);
+    ASSERT_FALSE(scenario.faults.empty());
+    for (const Fault& fault : scenario.faults) kinds.insert(fault.kind);
+    std::set<std::string> gated;
+    for (const Criterion& criterion : scenario.criteria) {
+      if (!criterion.optional.value_or(IsWallClockMetric(criterion.metric))) {
+        gated.insert(criterion.metric);
+      }
+    }
+    for (const char* metric : {"faults_unrecovered", "fault_recovery_frames_max",
+                               "fault_frames_lost", "tip_error_mm_after_faults_mean"}) {
+      EXPECT_TRUE(gated.count(metric)) << metric;
+    }
+  }
+  EXPECT_EQ(files, 5);
+  EXPECT_EQ(kinds.size(), 5u);  // every kind of fault
 }
 
 }  // namespace
