@@ -1,4 +1,5 @@
-// Recorded depth frames (sim/recording.h, ReadRecordedDepth): PNG through OpenCV.
+// Recorded depth frames (sim/recording.h, ReadRecordedDepth): PNG through libpng
+// (sim/internal/png_reader.h), the header checked before the pixels.
 #include <cstddef>
 #include <cstdint>
 

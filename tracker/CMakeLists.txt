@@ -16,12 +16,3 @@ install(TARGETS handloop_tracker EXPORT handloopTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(FILES ${tracker_headers} DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/handloop/tracker)
-
-# clang's UndefinedBehaviorSanitizer reports "applying non-zero offset to null pointer"
-# in this file (similarity_pairs.cc:244, an empty span's pointer; left to the owners of
-# the energy code). Recoverable here only, so ci/ubsan.supp can silence exactly that
-# check in exactly this file; every other check, and this one anywhere else, aborts.
-if(HANDLOOP_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
-  set_source_files_properties(internal/similarity_pairs.cc PROPERTIES
-    COMPILE_OPTIONS -fsanitize-recover=pointer-overflow)
-endif()
