@@ -3,43 +3,81 @@
 #include "tracker/decision_forest.h"
 
 #include <algorithm>
+#include <climits>
+#include <cmath>
 #include <stdexcept>
 #include <vector>
 
 #include "tracker/internal/forest_feature.h"
 
 namespace handloop::tracker {
+namespace {
+
+// The fast walk keeps probe offsets in int16 and the padded image's row in int16.
+constexpr int kMaxBorder = 1000;
+
+// f < t for an integer f is f < ceil(t); +-inf and NaN clamp to the same outcomes.
+std::int32_t IntegerThreshold(float t) {
+  if (std::isnan(t)) return INT_MIN;
+  if (t >= 1e9f) return INT_MAX;
+  if (t <= -1e9f) return INT_MIN;
+  return static_cast<std::int32_t>(std::ceil(t));
+}
+
+}  // namespace
 
 void DecisionForest::AddTree(DecisionTree tree) {
   trees_.push_back(std::move(tree));
-  // The flat copy inference walks: every tree's nodes in one array, a node's `next` the
-  // index of its left child (right: next + 1) or ~leaf; leaves pre-divided by the tree
+  // The flat copy: every tree's nodes in one array, leaves pre-divided by the tree
   // count, so their sum in tree order is Distribution()'s average bit for bit.
   flat_nodes_.clear();
+  flat_leaf_.clear();
   flat_leaves_.clear();
   roots_.clear();
+  steps_.clear();
   const float trees = static_cast<float>(trees_.size());
+  float reach = 0;  // the largest |offset| coordinate
   for (const DecisionTree& t : trees_) {
     const auto base = static_cast<std::int32_t>(flat_nodes_.size());
     const auto leaf_base = static_cast<std::int32_t>(flat_leaves_.size() / kForestLabels);
     roots_.push_back(base);
-    for (const ForestNode& node : t.nodes) {
-      FlatNode flat;
-      std::copy(node.u, node.u + 2, flat.u);
-      std::copy(node.v, node.v + 2, flat.v);
-      flat.threshold = node.threshold;
-      flat.next = node.left >= 0 ? base + node.left : ~(leaf_base + node.leaf);
+    std::vector<int> depth(t.nodes.size(), 0);
+    int deepest = 0;
+    for (size_t i = 0; i < t.nodes.size(); ++i) {
+      const ForestNode& node = t.nodes[i];
+      FlatNode flat{};
+      if (node.left >= 0) {
+        std::copy(node.u, node.u + 2, flat.uv);
+        std::copy(node.v, node.v + 2, flat.uv + 2);
+        flat.threshold = IntegerThreshold(node.threshold);
+        flat.next = base + node.left;
+        for (const float o : flat.uv) reach = std::max(reach, std::abs(o));
+        depth[node.left] = depth[node.left + 1] = depth[i] + 1;  // children after parents
+        flat_leaf_.push_back(-1);
+      } else {
+        flat.threshold = INT_MAX;
+        flat.next = base + static_cast<std::int32_t>(i);
+        flat_leaf_.push_back(leaf_base + node.leaf);
+        deepest = std::max(deepest, depth[i]);
+      }
       flat_nodes_.push_back(flat);
     }
+    steps_.push_back(deepest);
     for (const auto& leaf : t.leaves) {
       for (const float p : leaf) flat_leaves_.push_back(p / trees);
     }
   }
+  // A foreground pixel is at least min_depth_mm away: no probe goes further than
+  // reach / min_depth_mm (+1 for the rounding, +1 for float error).
+  const double border = config_.min_depth_mm >= 1 ? reach / config_.min_depth_mm + 2 : 1e9;
+  border_ = border <= kMaxBorder ? static_cast<int>(border) : 0;
 }
 
 size_t DecisionForest::MemoryBytes() const {
   size_t bytes = sizeof *this + flat_nodes_.capacity() * sizeof(FlatNode) +
-                 flat_leaves_.capacity() * sizeof(float) + roots_.capacity() * sizeof(int);
+                 flat_leaf_.capacity() * sizeof(std::int32_t) +
+                 flat_leaves_.capacity() * sizeof(float) +
+                 (roots_.capacity() + steps_.capacity()) * sizeof(std::int32_t);
   for (const DecisionTree& tree : trees_) {
     bytes += sizeof tree + tree.nodes.capacity() * sizeof(ForestNode) +
              tree.leaves.capacity() * sizeof(tree.leaves[0]);
@@ -47,65 +85,107 @@ size_t DecisionForest::MemoryBytes() const {
   return bytes;
 }
 
-// Sums the leaves pixel (x, y), depth d = 1 / inverse, reaches into `sum`.
+// Sums the leaves pixel (x, y), depth d = 1 / inverse, reaches into `sum`, in tree order.
 void DecisionForest::Accumulate(const internal::DepthView& view, int x, int y, float inverse,
                                 float* sum) const {
-  for (const std::int32_t root : roots_) {
-    std::int32_t index = root;
-    while (flat_nodes_[index].next >= 0) {
-      const FlatNode& node = flat_nodes_[index];
-      index = node.next + (view.Feature(x, y, inverse, node.u, node.v) < node.threshold ? 0 : 1);
+  const float trees = static_cast<float>(trees_.size());
+  for (const DecisionTree& tree : trees_) {
+    const ForestNode* node = &tree.nodes[0];
+    while (node->left >= 0) {
+      const bool left = view.Feature(x, y, inverse, node->u, node->v) < node->threshold;
+      node = &tree.nodes[node->left + (left ? 0 : 1)];
     }
-    const float* leaf =
-        &flat_leaves_[static_cast<size_t>(~flat_nodes_[index].next) * kForestLabels];
-    for (int l = 0; l < kForestLabels; ++l) sum[l] += leaf[l];
+    const auto& leaf = tree.leaves[node->leaf];
+    for (int l = 0; l < kForestLabels; ++l) sum[l] += leaf[l] / trees;
   }
 }
 
-std::uint8_t DecisionForest::LabelAt(const internal::DepthView& view, int x, int y) const {
-  std::uint8_t label;
-  const cv::Point pixel(x, y);
-  LabelBatch(view, &pixel, 1, &label);
-  return label;
+std::uint8_t DecisionForest::ReferenceLabel(const internal::DepthView& view, int x, int y) const {
+  if (trees_.empty() || !view.Foreground(x, y)) return 0;
+  const float d = view.At(x, y);
+  float sum[kForestLabels] = {};
+  Accumulate(view, x, y, 1.0f / d, sum);
+  int best = 0;
+  for (int l = 1; l < kForestLabels; ++l) best = sum[l] > sum[best] ? l : best;
+  return static_cast<std::uint8_t>(best);
 }
 
-// Label() of `count` pixels. Foreground pixels walk each tree kLanes at a time, one
-// node of each in turn: their memory reads overlap instead of waiting one on another
-// (the walk is latency-bound). Each pixel's arithmetic is Accumulate()'s.
-template <typename DepthT>
-void DecisionForest::LabelBatch(const DepthT& view, const cv::Point* pixels, size_t count,
+// The fast walk: the frame cleaned once into an image padded by border_ pixels of
+// background (a probe reads without a bounds check), kLanes pixels through a tree at
+// once for a fixed number of steps (their reads overlap; no branch on leaves), a
+// node's four offsets rounded as one SSE2 vector of ReferenceLabel()'s IEEE operations
+// and turned into two index offsets by one multiply-add. The same leaves, so the
+// same sums in the same order: the same labels.
+void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, size_t count,
                                 std::uint8_t* labels) const {
+  const internal::DepthView view = View(depth);
+  const int border = border_;
+  const int width = depth.cols + 2 * border;
+#if defined(__SSE2__)
+  // Integer depths in the padded image: a hole value with a fraction reads the reference.
+  const bool fast = border > 0 && width <= SHRT_MAX && !trees_.empty() &&
+                    config_.hole_mm == std::floor(config_.hole_mm);
+#else
+  const bool fast = false;
+#endif
+  if (!fast) {
+    for (size_t i = 0; i < count; ++i) labels[i] = ReferenceLabel(view, pixels[i].x, pixels[i].y);
+    return;
+  }
+#if defined(__SSE2__)
+  const auto background = static_cast<std::uint16_t>(kForestBackgroundMm);
+  const auto hole = static_cast<std::uint16_t>(config_.hole_mm);
+  std::vector<std::uint16_t> padded(static_cast<size_t>(width) * (depth.rows + 2 * border),
+                                    background);
+  const float low = config_.min_depth_mm, high = config_.max_depth_mm;
+  for (int y = 0; y < depth.rows; ++y) {
+    const std::uint16_t* in = depth.ptr<std::uint16_t>(y);
+    std::uint16_t* row = &padded[static_cast<size_t>(y + border) * width + border];
+    for (int x = 0; x < depth.cols; ++x) {
+      const float z = in[x];  // DepthView::At()'s test
+      row[x] = in[x] == 0 ? hole : z < low || z > high ? background : in[x];
+    }
+  }
+  const std::uint16_t* image = padded.data();
+  const __m128i stride =
+      _mm_setr_epi16(1, static_cast<short>(width), 1, static_cast<short>(width), 0, 0, 0, 0);
+  const __m128 sign = _mm_set1_ps(-0.0f), half = _mm_set1_ps(0.5f);
   constexpr int kLanes = 16;
   size_t i = 0;
   while (i < count) {
-    int xs[kLanes], ys[kLanes], slot[kLanes];
+    const std::uint16_t* here[kLanes];  // the pixel in `padded`
     float inverse[kLanes];
+    int slot[kLanes];
     int lanes = 0;
     for (; i < count && lanes < kLanes; ++i) {
-      const float d = view.At(pixels[i].x, pixels[i].y);
       labels[i] = 0;
-      if (roots_.empty() || d >= kForestBackgroundMm) continue;
-      xs[lanes] = pixels[i].x, ys[lanes] = pixels[i].y, inverse[lanes] = 1.0f / d;
+      if (!view.Foreground(pixels[i].x, pixels[i].y)) continue;
+      const float d = view.At(pixels[i].x, pixels[i].y);
+      here[lanes] =
+          image + static_cast<std::ptrdiff_t>(pixels[i].y + border) * width + pixels[i].x + border;
+      inverse[lanes] = 1.0f / d;
       slot[lanes++] = static_cast<int>(i);
     }
     float sum[kLanes][kForestLabels] = {};
-    for (const std::int32_t root : roots_) {
+    for (size_t t = 0; t < roots_.size(); ++t) {
       std::int32_t index[kLanes];
-      for (int k = 0; k < lanes; ++k) index[k] = root;
-      for (bool walking = true; walking;) {
-        walking = false;
+      for (int k = 0; k < lanes; ++k) index[k] = roots_[t];
+      for (int step = 0; step < steps_[t]; ++step) {
         for (int k = 0; k < lanes; ++k) {
           const FlatNode& node = flat_nodes_[index[k]];
-          if (node.next < 0) continue;
-          walking = true;
-          index[k] =
-              node.next +
-              (view.Feature(xs[k], ys[k], inverse[k], node.u, node.v) < node.threshold ? 0 : 1);
+          const __m128 o = _mm_mul_ps(_mm_loadu_ps(node.uv), _mm_set1_ps(inverse[k]));
+          const __m128i r = _mm_cvttps_epi32(_mm_add_ps(o, _mm_or_ps(_mm_and_ps(o, sign), half)));
+          // (ux + uy * width, vx + vy * width) in the low two int32.
+          const __m128i offsets = _mm_madd_epi16(_mm_packs_epi32(r, r), stride);
+          const int a = here[k][_mm_cvtsi128_si32(offsets)];
+          const int b = here[k][_mm_cvtsi128_si32(_mm_srli_si128(offsets, 4))];
+          const int f = a - b;
+          index[k] = node.next + (f < node.threshold ? 0 : 1);
         }
       }
       for (int k = 0; k < lanes; ++k) {
         const float* leaf =
-            &flat_leaves_[static_cast<size_t>(~flat_nodes_[index[k]].next) * kForestLabels];
+            &flat_leaves_[static_cast<size_t>(flat_leaf_[index[k]]) * kForestLabels];
         for (int l = 0; l < kForestLabels; ++l) sum[k][l] += leaf[l];
       }
     }
@@ -115,14 +195,15 @@ void DecisionForest::LabelBatch(const DepthT& view, const cv::Point* pixels, siz
       labels[slot[k]] = static_cast<std::uint8_t>(best);
     }
   }
+#endif
 }
 
 internal::DepthView DecisionForest::View(const cv::Mat& depth) const {
   if (depth.type() != CV_16UC1) {
     throw std::invalid_argument("DecisionForest: depth is not CV_16UC1");
   }
-  return internal::DepthView(depth, config_.min_depth_mm, config_.max_depth_mm,
-                             kForestBackgroundMm);
+  return internal::DepthView(depth, config_.min_depth_mm, config_.max_depth_mm, kForestBackgroundMm,
+                             config_.hole_mm);
 }
 
 std::array<float, kForestLabels> DecisionForest::Distribution(const cv::Mat& depth, int x,
@@ -135,44 +216,32 @@ std::array<float, kForestLabels> DecisionForest::Distribution(const cv::Mat& dep
 }
 
 std::uint8_t DecisionForest::Label(const cv::Mat& depth, int x, int y) const {
-  return LabelAt(View(depth), x, y);
+  return ReferenceLabel(View(depth), x, y);
 }
 
 void DecisionForest::Labels(const cv::Mat& depth, const std::vector<cv::Point>& pixels,
                             std::vector<std::uint8_t>* labels) const {
   labels->resize(pixels.size());
-  const cv::Mat clean = Cleaned(depth);
-  LabelBatch(internal::CleanDepthView(clean, 0, 0, kForestBackgroundMm), pixels.data(),
-             pixels.size(), labels->data());
-}
-
-cv::Mat DecisionForest::Cleaned(const cv::Mat& depth) const {
-  const internal::DepthView view = View(depth);
-  cv::Mat clean(depth.size(), CV_16UC1);
-  for (int y = 0; y < depth.rows; ++y) {
-    auto* row = clean.ptr<std::uint16_t>(y);
-    for (int x = 0; x < depth.cols; ++x) row[x] = static_cast<std::uint16_t>(view.At(x, y));
-  }
-  return clean;
+  LabelBatch(depth, pixels.data(), pixels.size(), labels->data());
 }
 
 cv::Mat DecisionForest::Classify(const cv::Mat& depth) const {
-  const cv::Mat clean = Cleaned(depth);
-  const internal::CleanDepthView view(clean, 0, 0, kForestBackgroundMm);
+  View(depth);  // refuses another type
   cv::Mat labels(depth.size(), CV_8UC1, cv::Scalar(0));
   if (trees_.empty()) return labels;
   std::vector<cv::Point> pixels;
-  std::vector<std::uint8_t> found;
+  pixels.reserve(depth.total() / 4);
+  const float low = config_.min_depth_mm, high = config_.max_depth_mm;
   for (int y = 0; y < depth.rows; ++y) {
-    pixels.clear();
+    const std::uint16_t* row = depth.ptr<std::uint16_t>(y);
     for (int x = 0; x < depth.cols; ++x) {
-      if (view.At(x, y) < kForestBackgroundMm) pixels.emplace_back(x, y);
+      const float z = row[x];  // DepthView::At()'s test
+      if (!(z < low || z > high)) pixels.emplace_back(x, y);
     }
-    found.resize(pixels.size());
-    LabelBatch(view, pixels.data(), pixels.size(), found.data());
-    auto* row = labels.ptr<std::uint8_t>(y);
-    for (size_t i = 0; i < pixels.size(); ++i) row[pixels[i].x] = found[i];
   }
+  std::vector<std::uint8_t> found(pixels.size());
+  LabelBatch(depth, pixels.data(), pixels.size(), found.data());
+  for (size_t i = 0; i < pixels.size(); ++i) labels.at<std::uint8_t>(pixels[i]) = found[i];
   return labels;
 }
 

@@ -33,12 +33,17 @@ struct ForestTrainingConfig {
   int max_depth = 20;
   int pixels_per_image = 500;      // foreground pixels drawn per training image
   float hand_fraction = 0.0f;      // share of them drawn from the hand (label != 0) only
+  float part_balance = 0.0f;       // share of those drawn part-balanced (a part, then a pixel)
   int offsets_per_node = 100;      // candidate (u, v) pairs per node
   int thresholds_per_offset = 10;  // candidate thresholds per pair
   int min_samples_per_leaf = 10;
   float max_offset = 60000.0f;  // |u|, |v| per axis, pixel-mm (150 px at 400 mm)
   float unary_fraction = 0.5f;  // share of candidates with v = 0: f = D(x + u / d) - d
+  float offset_power = 1.0f;    // |u| = max_offset * U^power per axis: > 1 favours short ones
   float min_depth_mm = 150.0f;  // the working volume: foreground
+  // What a probe on a pixel without a measurement reads (the sensor saturates on near
+  // hands: holes in the hand, not background); kForestBackgroundMm: as background.
+  float hole_mm = 10000.0f;
   float max_depth_mm = 600.0f;
   std::uint64_t seed = 1;
   int threads = 1;  // the result does not depend on it
@@ -101,24 +106,31 @@ class DecisionForest {
   static DecisionForest Deserialize(const std::string& bytes);
 
  private:
+  // A node of the flat copy inference walks. A leaf points to itself (offsets 0,
+  // threshold INT_MAX: f = 0 goes left), so every pixel walks a tree's depth steps
+  // without a branch on where it is.
   struct FlatNode {
-    float u[2], v[2], threshold;
-    std::int32_t next;  // >= 0: left child (right: next + 1); < 0: ~leaf
+    float uv[4];             // u[0], u[1], v[0], v[1]
+    std::int32_t threshold;  // ceil(threshold): the responses are integers, same choices
+    std::int32_t next;       // the left child (right: next + 1); a leaf: itself
   };
   internal::DepthView View(const cv::Mat& depth) const;
+  // The per-pixel reference: the trees as trained, walked one pixel at a time.
   void Accumulate(const internal::DepthView& view, int x, int y, float inverse, float* sum) const;
-  std::uint8_t LabelAt(const internal::DepthView& view, int x, int y) const;
-  template <typename DepthT>
-  void LabelBatch(const DepthT& view, const cv::Point* pixels, size_t count,
+  std::uint8_t ReferenceLabel(const internal::DepthView& view, int x, int y) const;
+  // Labels of `count` pixels of depth, the fast walk when the border fits (else the
+  // reference); the same labels.
+  void LabelBatch(const cv::Mat& depth, const cv::Point* pixels, size_t count,
                   std::uint8_t* labels) const;
-  // depth with every pixel outside the working volume set to kForestBackgroundMm.
-  cv::Mat Cleaned(const cv::Mat& depth) const;
 
   ForestTrainingConfig config_;
   std::vector<DecisionTree> trees_;
   std::vector<FlatNode> flat_nodes_;
-  std::vector<float> flat_leaves_;  // kForestLabels a leaf, divided by the tree count
+  std::vector<std::int32_t> flat_leaf_;  // per flat node: its leaf in flat_leaves_, or -1
+  std::vector<float> flat_leaves_;       // kForestLabels a leaf, divided by the tree count
   std::vector<std::int32_t> roots_;
+  std::vector<std::int32_t> steps_;  // per tree: its deepest leaf's depth
+  int border_ = 0;                   // pixels any probe can reach beyond the image; 0: no fast walk
 };
 
 }  // namespace handloop::tracker

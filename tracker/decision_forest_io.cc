@@ -11,7 +11,8 @@ namespace {
 
 constexpr char kMagic[8] = {'H', 'L', 'F', 'O', 'R', 'E', 'S', 'T'};
 // 2: unary_fraction and hand_fraction in the config, features rounded as internal/forest_feature.h.
-constexpr std::uint32_t kVersion = 2;
+// 3: part_balance, offset_power and hole_mm in the config.
+constexpr std::uint32_t kVersion = 3;
 
 std::uint64_t Fnv1a(const std::string& bytes, size_t size) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
@@ -60,8 +61,8 @@ std::string DecisionForest::Serialize() const {
                                    c.thresholds_per_offset, c.min_samples_per_leaf}) {
     Put(&out, value);
   }
-  for (const float value :
-       {c.max_offset, c.unary_fraction, c.hand_fraction, c.min_depth_mm, c.max_depth_mm}) {
+  for (const float value : {c.max_offset, c.unary_fraction, c.hand_fraction, c.min_depth_mm,
+                            c.max_depth_mm, c.part_balance, c.offset_power, c.hole_mm}) {
     Put(&out, value);
   }
   Put(&out, c.seed);
@@ -116,6 +117,9 @@ DecisionForest DecisionForest::Deserialize(const std::string& bytes) {
   c.hand_fraction = reader.Get<float>("config");
   c.min_depth_mm = reader.Get<float>("config");
   c.max_depth_mm = reader.Get<float>("config");
+  c.part_balance = reader.Get<float>("config");
+  c.offset_power = reader.Get<float>("config");
+  c.hole_mm = reader.Get<float>("config");
   c.seed = reader.Get<std::uint64_t>("config");
   DecisionForest forest(c);
   const std::uint32_t trees = reader.Get<std::uint32_t>("tree count");

@@ -48,14 +48,22 @@ struct Split {
   float threshold = 0;
 };
 
+// One offset coordinate: uniform in +-max_offset for power 1 (the draws of format 2),
+// else sign * max_offset * U^power, denser near 0 where the fingers' scale is.
+float Offset(const ForestTrainingConfig& config, std::uint64_t bits) {
+  const float t = 2 * Uniform(bits) - 1;
+  if (config.offset_power == 1.0f) return t * config.max_offset;
+  return std::copysign(std::pow(std::abs(t), config.offset_power), t) * config.max_offset;
+}
+
 // Candidate c of a node: offsets u, v; v = 0 (f = D(x + u / d) - d) for a share
 // unary_fraction of the candidates.
 void Candidate(const ForestTrainingConfig& config, std::uint64_t key, int c, float u[2],
                float v[2]) {
   const bool unary = Uniform(Hash(key, c, 3, 0)) < config.unary_fraction;
   for (int axis = 0; axis < 2; ++axis) {
-    u[axis] = (2 * Uniform(Hash(key, c, 0, axis)) - 1) * config.max_offset;
-    v[axis] = unary ? 0.0f : (2 * Uniform(Hash(key, c, 1, axis)) - 1) * config.max_offset;
+    u[axis] = Offset(config, Hash(key, c, 0, axis));
+    v[axis] = unary ? 0.0f : Offset(config, Hash(key, c, 1, axis));
   }
 }
 
@@ -137,6 +145,8 @@ std::vector<Sample> Bag(const std::vector<ForestImage>& images, const std::vecto
   std::sort(draws.begin(), draws.end());
   std::vector<Sample> samples;
   std::vector<std::pair<std::int16_t, std::int16_t>> foreground, hand;
+  std::array<std::vector<std::pair<std::int16_t, std::int16_t>>, kForestLabels> parts;
+  std::vector<int> present;  // the parts with pixels in the image, ascending
   int cached = -1;
   for (const auto& [image, b] : draws) {
     const DepthView& view = views[image];
@@ -144,12 +154,19 @@ std::vector<Sample> Bag(const std::vector<ForestImage>& images, const std::vecto
     if (image != cached) {
       foreground.clear();
       hand.clear();
+      for (auto& part : parts) part.clear();
       for (int y = 0; y < view.rows; ++y) {
         for (int x = 0; x < view.cols; ++x) {
-          if (view.At(x, y) >= kForestBackgroundMm) continue;
+          if (!view.Foreground(x, y)) continue;
           foreground.emplace_back(x, y);
-          if (labels.at<std::uint8_t>(y, x) != 0) hand.emplace_back(x, y);
+          const int label = labels.at<std::uint8_t>(y, x);
+          if (label != 0) hand.emplace_back(x, y);
+          if (label != 0 && label < kForestLabels) parts[label].emplace_back(x, y);
         }
+      }
+      present.clear();
+      for (int l = 1; l < kForestLabels; ++l) {
+        if (!parts[l].empty()) present.push_back(l);
       }
       cached = image;
     }
@@ -157,7 +174,11 @@ std::vector<Sample> Bag(const std::vector<ForestImage>& images, const std::vecto
     for (int j = 0; j < config.pixels_per_image; ++j) {
       const bool from_hand =
           !hand.empty() && Uniform(Hash(tree_key, 4, b, j)) < config.hand_fraction;
-      const auto& pool = from_hand ? hand : foreground;
+      // Part-balanced: the thin fingers get as many samples as the palm.
+      const bool balanced = from_hand && !present.empty() && config.part_balance > 0 &&
+                            Uniform(Hash(tree_key, 5, b, j)) < config.part_balance;
+      const auto& pool = balanced ? parts[present[Hash(tree_key, 6, b, j) % present.size()]]
+                                  : (from_hand ? hand : foreground);
       const auto [x, y] = pool[Hash(tree_key, 2, b, j) % pool.size()];
       samples.push_back({image, x, y, 1.0f / view.At(x, y), labels.at<std::uint8_t>(y, x)});
     }
@@ -176,7 +197,8 @@ DecisionTree DecisionForest::TrainTree(const std::vector<ForestImage>& images,
         image.depth.size() != image.labels.size()) {
       throw std::invalid_argument("TrainTree: an image is not CV_16UC1 depth + CV_8UC1 labels");
     }
-    views.emplace_back(image.depth, config.min_depth_mm, config.max_depth_mm, kForestBackgroundMm);
+    views.emplace_back(image.depth, config.min_depth_mm, config.max_depth_mm, kForestBackgroundMm,
+                       config.hole_mm);
   }
   const std::uint64_t tree_key = Hash(config.seed, 0x74726565 /* "tree" */, tree_index, 0);
   std::vector<Sample> samples = Bag(images, views, config, tree_key);

@@ -145,6 +145,47 @@ TEST(DecisionForestTest, LabelIsTheArgmaxOfTheDistributionAndAgreesWithClassify)
   EXPECT_EQ(DecisionForest(SmallConfig(1)).Label(scene.depth, 170, 120), 0);
 }
 
+// Labels and Classify walk a padded copy of the frame (the fast walk, or the reference
+// when a probe could reach too far for it); both must give Label()'s per-pixel
+// reference labels everywhere: near the image edges, outside it, on background.
+TEST(DecisionForestTest, FastInferenceEqualsThePerPixelReference) {
+  const std::vector<ForestImage> images = TrainingScenes();
+  for (const float max_offset : {15000.0f, 60000.0f, 400000.0f /* no fast walk */}) {
+    ForestTrainingConfig config = SmallConfig(2);
+    config.max_offset = max_offset;
+    config.min_samples_per_leaf = 2;
+    config.hole_mm = max_offset == 60000.0f ? 0.0f : kForestBackgroundMm;  // both hole rules
+    DecisionForest forest(config);
+    for (int tree = 0; tree < 3; ++tree) {
+      forest.AddTree(DecisionForest::TrainTree(images, config, tree));
+    }
+    for (const ForestImage& scene :
+         {Scene(350, 10, 120), Scene(160, 300, 20), Scene(590, 160, 230)}) {
+      cv::Mat depth = scene.depth.clone();
+      depth.at<std::uint16_t>(5, 5) = 700;        // outside the working volume
+      depth(cv::Rect(150, 110, 12, 6)).setTo(0);  // no measurement: holes in the bar
+      std::vector<cv::Point> pixels = {{-1, 3}, {320, 3}, {4, -2}, {4, 240}};
+      for (int y = 0; y < depth.rows; ++y) {
+        for (int x = 0; x < depth.cols; ++x) pixels.emplace_back(x, y);
+      }
+      std::vector<std::uint8_t> labels;
+      forest.Labels(depth, pixels, &labels);
+      const cv::Mat classified = forest.Classify(depth);
+      int hand = 0;
+      for (size_t i = 0; i < pixels.size(); ++i) {
+        const cv::Point p = pixels[i];
+        const std::uint8_t reference = forest.Label(depth, p.x, p.y);
+        ASSERT_EQ(labels[i], reference) << max_offset << ": " << p.x << "," << p.y;
+        if (p.x >= 0 && p.y >= 0 && p.x < depth.cols && p.y < depth.rows) {
+          ASSERT_EQ(classified.at<std::uint8_t>(p), reference) << p.x << "," << p.y;
+        }
+        hand += reference != 0 ? 1 : 0;
+      }
+      EXPECT_GT(hand, 50);
+    }
+  }
+}
+
 TEST(DecisionForestTest, AForestIsByteForByteTheSameWhateverTheThreadCount) {
   const std::vector<ForestImage> images = TrainingScenes();
   std::vector<std::string> models;

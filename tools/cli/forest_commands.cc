@@ -174,6 +174,18 @@ Command AddTrainForestCommand(CLI::App& parent) {
                   "Share of each image's pixels drawn from its hand pixels (label != 0)")
       ->capture_default_str()
       ->check(CLI::Range(0.0f, 1.0f));
+  app->add_option("--part-balance", options->config.part_balance,
+                  "Share of the hand pixels drawn part-balanced: a part of the image, then a pixel")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 1.0f));
+  app->add_option("--offset-power", options->config.offset_power,
+                  "Offsets per axis max-offset * U^power: 1 uniform, > 1 more short ones")
+      ->capture_default_str()
+      ->check(CLI::Range(0.25f, 8.0f));
+  app->add_option("--hole-mm", options->config.hole_mm,
+                  "What a probe on a pixel without a measurement reads (10000: background)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 10000.0f));
   app->add_option("--unary-fraction", options->config.unary_fraction,
                   "Share of candidates comparing one probe with the pixel's own depth")
       ->capture_default_str()

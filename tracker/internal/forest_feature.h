@@ -24,15 +24,29 @@ struct BasicDepthView {
   std::ptrdiff_t step = 0;  // elements per row
   int cols = 0, rows = 0;
   float min_mm = 0, max_mm = 0, background = 0;
+  float hole = 0;  // what a pixel without a measurement (0) in the image reads
 
   BasicDepthView(const cv::Mat& depth, float min, float max, float bg)
+      : BasicDepthView(depth, min, max, bg, bg) {}
+  BasicDepthView(const cv::Mat& depth, float min, float max, float bg, float no_measurement)
       : data(depth.ptr<std::uint16_t>()),
         step(static_cast<std::ptrdiff_t>(depth.step1())),
         cols(depth.cols),
         rows(depth.rows),
         min_mm(min),
         max_mm(max),
-        background(bg) {}
+        background(bg),
+        hole(no_measurement) {}
+
+  // In the image and the working volume: a pixel the forest labels.
+  bool Foreground(int x, int y) const {
+    if (static_cast<unsigned>(x) >= static_cast<unsigned>(cols) ||
+        static_cast<unsigned>(y) >= static_cast<unsigned>(rows)) {
+      return false;
+    }
+    const float z = data[y * step + x];
+    return !(z < min_mm || z > max_mm);
+  }
 
   float At(int x, int y) const {
     if (static_cast<unsigned>(x) >= static_cast<unsigned>(cols) ||
@@ -40,7 +54,7 @@ struct BasicDepthView {
       return background;
     }
     const float z = data[y * step + x];
-    if constexpr (kVolume) return z < min_mm || z > max_mm ? background : z;
+    if constexpr (kVolume) return z == 0 ? hole : z < min_mm || z > max_mm ? background : z;
     return z;
   }
 
