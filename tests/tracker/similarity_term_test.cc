@@ -69,9 +69,9 @@ TEST(LabelSimilarityFactorTest, MatchesLabelsAndFallsLinearlyToZeroAtTwiceTheRad
 TEST(LabelSimilarityFactorTest, RefusesARadiusThatIsNotPositiveAndFinite) {
   EXPECT_THROW(LabelSimilarityFactor(0.0), std::invalid_argument);
   EXPECT_THROW(LabelSimilarityFactor(-1.0), std::invalid_argument);
-  EXPECT_THROW(LabelSimilarityFactor(std::numeric_limits<double>::quiet_NaN()),
+  EXPECT_THROW(LabelSimilarityFactor{std::numeric_limits<double>::quiet_NaN()},
                std::invalid_argument);
-  EXPECT_THROW(LabelSimilarityFactor(std::numeric_limits<double>::infinity()),
+  EXPECT_THROW(LabelSimilarityFactor{std::numeric_limits<double>::infinity()},
                std::invalid_argument);
 }
 

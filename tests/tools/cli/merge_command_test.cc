@@ -20,7 +20,12 @@ const auto& Handloop = testing::RunHandloop;
 
 class MergeCommandTest : public ::testing::Test {
  protected:
-  void SetUp() override { dir_ = sim::testing::FreshTempDir("merge_command"); }
+  // A directory per test: CTest runs this fixture's tests at the same time.
+  void SetUp() override {
+    dir_ =
+        sim::testing::FreshTempDir(std::string("merge_command_") +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  }
 
   // Merges one shard holding `report` (and a frames.jsonl); expects the refusal.
   std::string Refusal(const std::string& report) {
