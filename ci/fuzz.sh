@@ -4,11 +4,14 @@
 # crash, sanitizer report, leak, timeout or out-of-memory fails the run and prints
 # the reproducer. Usage: ci/fuzz.sh [TARGET...] (default every fuzz/*_fuzzer.cc).
 #   HANDLOOP_FUZZ_SECONDS  per target (default 30)
+#   HANDLOOP_FUZZ_SEED     libFuzzer's seed (default 1: CI explores the same inputs each
+#                          run, as far as its time allows; 0 picks one from the clock)
 #   HANDLOOP_FUZZ_JOBS     targets at once (default: the number of cores)
 #   HANDLOOP_FUZZ_WORK     seeds, corpora, logs, findings (default build-sanitize/fuzz-runs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${HANDLOOP_FUZZ_SECONDS:-30}"
+seed="${HANDLOOP_FUZZ_SEED:-1}"
 jobs="${HANDLOOP_FUZZ_JOBS:-$(nproc)}"
 bash ci/sanitize_build.sh fuzz_targets
 
@@ -36,7 +39,7 @@ run_target() {
   mkdir -p "$work/corpus/$target" "$work/seeds/$target"
   # -timeout: seconds one input may take (the mesh target reads a 350 kB glTF under ASan
   # on a loaded machine); -rss_limit_mb also caps single allocations (malloc_limit_mb).
-  build-sanitize/fuzz/"$target" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
+  build-sanitize/fuzz/"$target" -seed="$seed" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
     -print_final_stats=1 -artifact_prefix="$work/findings/$target-" "${dictionary[@]}" \
     "$work/corpus/$target" "$work/seeds/$target" >"$work/logs/$target.log" 2>&1
   echo $? >"$work/logs/$target.status"

@@ -64,8 +64,17 @@ CameraIntrinsics IntrinsicsFromJson(const json& value, const std::string& where)
     }
     return value[key].get<double>();
   };
-  intrinsics.width = static_cast<int>(number("width"));
-  intrinsics.height = static_cast<int>(number("height"));
+  // Image sizes as the YAML intrinsics take them: whole numbers in [1, 100000] (a
+  // larger double does not even convert to int).
+  auto size = [&](const char* key) {
+    const double value = number(key);
+    if (!(value >= 1.0 && value <= 100000.0) || value != std::floor(value)) {
+      throw InputError(where + ": intrinsics." + key + " must be a whole number in [1, 100000]");
+    }
+    return static_cast<int>(value);
+  };
+  intrinsics.width = size("width");
+  intrinsics.height = size("height");
   intrinsics.fx = number("fx");
   intrinsics.fy = number("fy");
   intrinsics.cx = number("cx");

@@ -105,6 +105,16 @@ TEST(RecordingTest, FrameRecordsWithMissingOrWrongMembersAreRefusedByLine) {
               HasSubstr("frames.jsonl:1: 'delivered' is not true or false"));
   EXPECT_THAT(refusal(R"({"frame": 0, "timestamp": 0, "delivered": false, "intrinsics": 3})"),
               HasSubstr("frames.jsonl:1: 'intrinsics' is not an object"));
+  // Found by recording_fuzzer in CI: a size beyond int was converted to int (UBSan).
+  const std::string intrinsics = R"("fx": 224.5, "fy": 230.5, "cx": 160, "cy": 120}})";
+  EXPECT_THAT(refusal(R"({"frame": 0, "timestamp": 0, "delivered": false, "depth": "a.png", )"
+                      R"("intrinsics": {"width": 320, "height": 33333333333324.502, )" +
+                      intrinsics),
+              HasSubstr("frames.jsonl:1: intrinsics.height must be a whole number in [1, 100000]"));
+  EXPECT_THAT(refusal(R"({"frame": 0, "timestamp": 0, "delivered": false, "depth": "a.png", )"
+                      R"("intrinsics": {"width": 320.5, "height": 240, )" +
+                      intrinsics),
+              HasSubstr("frames.jsonl:1: intrinsics.width must be a whole number"));
 
   std::ofstream(dir / "annotations.jsonl") << R"({"frame": 0})"
                                            << "\n";
