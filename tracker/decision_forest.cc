@@ -6,6 +6,7 @@
 #include <climits>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "tracker/internal/forest_feature.h"
@@ -24,9 +25,34 @@ std::int32_t IntegerThreshold(float t) {
   return static_cast<std::int32_t>(std::ceil(t));
 }
 
+// AddTree's contract: every index in range, children after their parent (so every
+// path ends in a leaf), offsets that keep pixel coordinates within int.
+void CheckTreeIsSafe(const DecisionTree& tree) {
+  const auto nodes = static_cast<std::int64_t>(tree.nodes.size());
+  const auto leaves = static_cast<std::int64_t>(tree.leaves.size());
+  if (nodes == 0) throw std::invalid_argument("forest tree: no nodes");
+  for (std::int64_t i = 0; i < nodes; ++i) {
+    const ForestNode& node = tree.nodes[i];
+    const bool inner = node.left >= 0;
+    const std::int64_t left = node.left;  // left + 1 must not overflow
+    if (inner ? (left <= i || left + 1 >= nodes) : (node.leaf < 0 || node.leaf >= leaves)) {
+      throw std::invalid_argument("forest tree: node " + std::to_string(i) +
+                                  " refers outside its tree");
+    }
+    for (const float offset : {node.u[0], node.u[1], node.v[0], node.v[1]}) {
+      if (inner && !(std::abs(offset) <= kMaxForestOffset)) {
+        throw std::invalid_argument("forest tree: node " + std::to_string(i) + " has offset " +
+                                    std::to_string(offset) + " (at most " +
+                                    std::to_string(kMaxForestOffset) + " pixel-mm)");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void DecisionForest::AddTree(DecisionTree tree) {
+  CheckTreeIsSafe(tree);
   trees_.push_back(std::move(tree));
   // The flat copy: every tree's nodes in one array, leaves pre-divided by the tree
   // count, so their sum in tree order is Distribution()'s average bit for bit.

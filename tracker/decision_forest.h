@@ -62,6 +62,10 @@ struct ForestNode {
   std::int32_t leaf = -1;  // index into the tree's leaves
 };
 
+// Inference takes 1 / d for a depth d in the volume: with d >= 1 mm an offset of at
+// most this many pixel-mm stays a valid int pixel coordinate.
+constexpr float kMaxForestOffset = 16777216.0f;  // 2^24
+
 struct DecisionTree {
   std::int32_t index = 0;         // which tree of the forest: it keys its bag and candidates
   std::vector<ForestNode> nodes;  // nodes[0] is the root
@@ -78,6 +82,9 @@ class DecisionForest {
   static DecisionTree TrainTree(const std::vector<ForestImage>& images,
                                 const ForestTrainingConfig& config, int tree_index);
 
+  // Throws std::invalid_argument naming the node if the tree cannot be walked safely:
+  // a child or leaf index outside the tree, a child before its parent, or an offset
+  // beyond kMaxForestOffset (the model reader relies on this).
   void AddTree(DecisionTree tree);
   const std::vector<DecisionTree>& trees() const { return trees_; }
   const ForestTrainingConfig& config() const { return config_; }

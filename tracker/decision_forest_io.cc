@@ -13,8 +13,6 @@ constexpr char kMagic[8] = {'H', 'L', 'F', 'O', 'R', 'E', 'S', 'T'};
 // 2: unary_fraction and hand_fraction in the config, features rounded as internal/forest_feature.h.
 // 3: part_balance, offset_power and hole_mm in the config.
 constexpr std::uint32_t kVersion = 3;
-// |u|, |v| of a stored node, pixel-mm: far beyond any trained one (max_offset 60000).
-constexpr float kMaxStoredOffset = 16777216.0f;  // 2^24
 
 std::uint64_t Fnv1a(const std::string& bytes, size_t size) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
@@ -123,9 +121,8 @@ DecisionForest DecisionForest::Deserialize(const std::string& bytes) {
   c.offset_power = reader.Get<float>("config");
   c.hole_mm = reader.Get<float>("config");
   c.seed = reader.Get<std::uint64_t>("config");
-  // Inference takes 1 / d for a depth d in the volume: with d >= 1 mm an offset of at
-  // most kMaxStoredOffset pixel-mm stays a valid int pixel coordinate; a larger one
-  // (finite, 3.2e11 at d = 150 mm) made x + offset overflow int.
+  // Inference takes 1 / d for a depth d in the volume: d >= 1 mm keeps offsets of at
+  // most kMaxForestOffset within int (AddTree checks those).
   if (!(c.min_depth_mm >= 1.0f && c.max_depth_mm > c.min_depth_mm &&
         std::isfinite(c.max_depth_mm))) {
     throw std::invalid_argument("forest model: working volume [" + std::to_string(c.min_depth_mm) +
@@ -155,25 +152,7 @@ DecisionForest DecisionForest::Deserialize(const std::string& bytes) {
     for (auto& leaf : tree.leaves) {
       for (float& p : leaf) p = reader.Get<std::uint16_t>("leaf") / 65535.0f;
     }
-    // Every reference in range, every path ends in a leaf: no read outside the arrays.
-    for (size_t i = 0; i < tree.nodes.size(); ++i) {
-      const ForestNode& node = tree.nodes[i];
-      const bool inner = node.left >= 0;
-      if (inner ? (node.left <= static_cast<std::int64_t>(i) ||
-                   node.left + 1 >= static_cast<std::int64_t>(nodes))
-                : (node.leaf < 0 || node.leaf >= static_cast<std::int64_t>(leaves))) {
-        throw std::invalid_argument("forest model: node " + std::to_string(i) +
-                                    " refers outside its tree");
-      }
-      for (const float offset : {node.u[0], node.u[1], node.v[0], node.v[1]}) {
-        if (inner && !(std::abs(offset) <= kMaxStoredOffset)) {
-          throw std::invalid_argument("forest model: node " + std::to_string(i) + " has offset " +
-                                      std::to_string(offset) + " (at most " +
-                                      std::to_string(kMaxStoredOffset) + " pixel-mm)");
-        }
-      }
-    }
-    forest.AddTree(std::move(tree));
+    forest.AddTree(std::move(tree));  // refuses a tree that cannot be walked safely
   }
   if (reader.offset() != body) throw std::invalid_argument("forest model: trailing bytes");
   return forest;

@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <opencv2/imgproc.hpp>
@@ -298,39 +299,41 @@ TEST(DecisionForestTest, ModelFilesRoundTripAndDamageIsRefused) {
 }
 
 // A model must be safe to run once it loads: offsets beyond what a pixel coordinate
-// holds (x + u / d overflowed int, undefined behaviour) and working volumes that let
-// d = 0 through are refused by the reader.
+// holds (x + u / d overflowed int, undefined behaviour), working volumes that let
+// d = 0 through, and child indices at int's limit (the range check's left + 1
+// overflowed: found by forest_fuzzer in CI) are refused by the reader, or for a
+// tree already by AddTree, which the reader calls.
 TEST(DecisionForestTest, ModelsThatCannotBeRunSafelyAreRefused) {
-  const auto model = [](float offset, float min_depth_mm) {
-    ForestTrainingConfig config;
-    config.min_depth_mm = min_depth_mm;
-    DecisionForest forest(config);
-    DecisionTree tree;
-    tree.nodes.resize(3);
-    tree.nodes[0].u[0] = offset;
-    tree.nodes[0].left = 1;
-    tree.nodes[1].leaf = 0;
-    tree.nodes[2].leaf = 1;
-    tree.leaves.resize(2);
-    tree.leaves[0].fill(0.0f);
-    tree.leaves[1].fill(0.0f);
-    tree.leaves[0][1] = tree.leaves[1][2] = 1.0f;
-    forest.AddTree(tree);
-    return forest.Serialize();
-  };
-  const auto refused = [](const std::string& bytes) {
+  const auto refused = [](float offset, float min_depth_mm, std::int32_t left = 1) {
     try {
-      DecisionForest::Deserialize(bytes);
+      ForestTrainingConfig config;
+      config.min_depth_mm = min_depth_mm;
+      DecisionForest forest(config);
+      DecisionTree tree;
+      tree.nodes.resize(3);
+      tree.nodes[0].u[0] = offset;
+      tree.nodes[0].left = left;
+      tree.nodes[1].leaf = 0;
+      tree.nodes[2].leaf = 1;
+      tree.leaves.resize(2);
+      tree.leaves[0].fill(0.0f);
+      tree.leaves[1].fill(0.0f);
+      tree.leaves[0][1] = tree.leaves[1][2] = 1.0f;
+      forest.AddTree(tree);
+      DecisionForest::Deserialize(forest.Serialize());
     } catch (const std::invalid_argument& error) {
       return std::string(error.what());
     }
     return std::string("accepted");
   };
-  EXPECT_EQ(refused(model(60000.0f, 150.0f)), "accepted");
-  EXPECT_THAT(refused(model(3.2e11f, 150.0f)), HasSubstr("node 0 has offset"));
-  EXPECT_THAT(refused(model(std::numeric_limits<float>::quiet_NaN(), 150.0f)),
+  EXPECT_EQ(refused(60000.0f, 150.0f), "accepted");
+  EXPECT_THAT(refused(3.2e11f, 150.0f), HasSubstr("node 0 has offset"));
+  EXPECT_THAT(refused(std::numeric_limits<float>::quiet_NaN(), 150.0f),
               HasSubstr("node 0 has offset"));
-  EXPECT_THAT(refused(model(100.0f, 0.0f)), HasSubstr("is not 1 <= min < max"));
+  EXPECT_THAT(refused(100.0f, 0.0f), HasSubstr("forest model: working volume"));
+  EXPECT_THAT(refused(100.0f, 150.0f, std::numeric_limits<std::int32_t>::max()),
+              HasSubstr("node 0 refers outside its tree"));
+  EXPECT_THAT(refused(100.0f, 150.0f, 0), HasSubstr("node 0 refers outside its tree"));
 }
 
 }  // namespace
