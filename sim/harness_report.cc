@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "sim/internal/json_lines.h"
+
 namespace handloop::sim {
 
 // Defined in the configured build_info.cc (sim/CMakeLists.txt).
@@ -17,9 +19,9 @@ extern const char* const kBuildType;
 
 namespace {
 
-using nlohmann::json;
+using internal::NumberOrNull;
 
-json Number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
+using nlohmann::json;
 
 json Keypoints(const std::array<Eigen::Vector3d, kNumKeypoints>& keypoints) {
   json list = json::array();
@@ -35,9 +37,9 @@ json MetricsJson(const ScenarioMetrics& metrics) {
   for (const auto& [name, value] : metrics.values) {
     const size_t dot = name.find('.');
     if (dot == std::string::npos) {
-      object[name] = Number(value);
+      object[name] = NumberOrNull(value);
     } else {
-      object[name.substr(0, dot)][name.substr(dot + 1)] = Number(value);
+      object[name.substr(0, dot)][name.substr(dot + 1)] = NumberOrNull(value);
     }
   }
   object["output_hash"] = metrics.output_hash;
@@ -52,7 +54,7 @@ json CriteriaJson(const std::vector<CriterionResult>& criteria) {
     if (criterion.max) bound["max"] = *criterion.max;
     list.push_back({{"metric", criterion.metric},
                     {"bound", bound},
-                    {"value", Number(criterion.value)},
+                    {"value", NumberOrNull(criterion.value)},
                     {"passed", criterion.passed},
                     {"optional", criterion.optional},
                     {"where", criterion.where.Text()}});

@@ -16,9 +16,9 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kMissing = std::numeric_limits<double>::quiet_NaN();  // no such value
 
-double NumberOrNaN(const json& value) { return value.is_number() ? value.get<double>() : kNaN; }
+double NumberOrNaN(const json& value) { return value.is_number() ? value.get<double>() : kMissing; }
 
 // {"a": 1, "b": {"20": 2}} -> {"a": 1, "b.20": 2}; strings (output_hash) are skipped.
 std::map<std::string, double> FlatMetrics(const json& metrics) {
@@ -125,7 +125,7 @@ constexpr MetricRule kMetricRules[] = {
 
 double Metric(const ComparedReport::Scenario& scenario, const std::string& name) {
   const auto found = scenario.metrics.find(name);
-  return found == scenario.metrics.end() ? kNaN : found->second;
+  return found == scenario.metrics.end() ? kMissing : found->second;
 }
 
 MetricChange CompareMetric(const MetricRule& rule, const ComparedReport::Scenario& base,
@@ -176,7 +176,7 @@ std::map<int, double> FastestPerFrame(const ComparedReport& report, const std::s
 }
 
 double Median(std::vector<double> values) {
-  if (values.empty()) return kNaN;
+  if (values.empty()) return kMissing;
   const size_t middle = values.size() / 2;
   std::nth_element(values.begin(), values.begin() + middle, values.end());
   double upper = values[middle];

@@ -53,7 +53,7 @@ handloop_add_unit_tests(sim_test 4)
 file(GLOB tracker_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tracker/*_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tracker/internal/*_test.cc)
 if(tracker_test_sources)
-  add_executable(tracker_test ${tracker_test_sources})
+  add_executable(tracker_test ${tracker_test_sources} ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_hands.cc)
   target_include_directories(tracker_test PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(tracker_test PRIVATE handloop_tracker handloop_sim GTest::gtest_main
     GTest::gmock opencv_imgproc)

@@ -1,5 +1,6 @@
 #include "sim/internal/json_lines.h"
 
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <sstream>
@@ -34,6 +35,10 @@ void ForEachJsonLine(
     }
     visit(record, where);
   }
+}
+
+nlohmann::json NumberOrNull(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
 }
 
 const nlohmann::json& Member(const nlohmann::json& object, const std::string& key) {

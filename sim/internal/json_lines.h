@@ -19,6 +19,9 @@ void ForEachJsonLine(
     const std::filesystem::path& file,
     const std::function<void(const nlohmann::json& record, const std::string& where)>& visit);
 
+// value as JSON, null when it is not finite (JSON has no NaN or infinity).
+nlohmann::json NumberOrNull(double value);
+
 // The member `key` of `object`, or null if object is not an object or has no such
 // member. Readers of outside JSON use this, never `const json::operator[]`: on a
 // missing key that reads past the object (undefined behaviour, found by fuzz/).

@@ -12,10 +12,7 @@
 namespace handloop::sim {
 namespace {
 
-const HandRig& DefaultRig() {
-  static const HandRig rig = BuildRig(GenerateHandMesh(HandShape(), Side::kRight), Side::kRight);
-  return rig;
-}
+using testing::DefaultRig;
 
 SceneState FrontalScene(const std::string& pose_name) {
   SceneState scene;

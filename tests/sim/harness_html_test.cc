@@ -41,10 +41,7 @@ const char* const kScenario =
     "  - {metric: pct_frames_tip_error_below_mm.20, min: 95}\n"
     "  - {metric: tracker_ms_p95, max: 1000}\n";
 
-const HandRig& BoxRig() {
-  static const HandRig rig = BuildRig(testing::MakeBoxHand(), Side::kRight);
-  return rig;
-}
+using testing::BoxRig;
 
 // The oracle, remembering every depth image it was given (by call).
 class RecordingTracker : public testing::OracleTracker {

@@ -38,10 +38,7 @@ const std::string kAccuracyCriteria =
     "  - {metric: pct_frames_tip_error_below_mm.20, min: 95}\n"
     "  - {metric: tracker_ms_p95, max: 1000}\n";
 
-const HandRig& BoxRig() {
-  static const HandRig rig = BuildRig(testing::MakeBoxHand(), Side::kRight);
-  return rig;
-}
+using testing::BoxRig;
 
 using MakeTracker = std::function<std::unique_ptr<TrackerUnderTest>(const Scenario&)>;
 

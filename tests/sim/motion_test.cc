@@ -6,11 +6,12 @@
 #include <cstring>
 
 #include "sim/scenario.h"
+#include "tests/sim/test_helpers.h"
 
 namespace handloop::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using testing::kDeg;
 const std::string kExamples = std::string(HANDLOOP_SOURCE_DIR) + "/scenarios/examples/";
 
 ScenarioScene SceneOf(const std::string& duration_and_motion) {

@@ -29,13 +29,14 @@
 #include "sim/rig_io.h"
 #include "sim/scenario.h"
 #include "sim/skinning.h"
+#include "tests/sim/test_helpers.h"
 
 namespace handloop::sim {
 namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kDeg = M_PI / 180.0;
+using testing::kDeg;
 const fs::path kLibrary = fs::path(HANDLOOP_SOURCE_DIR) / "scenarios";
 
 // DESIGN.md: "fast" reaches the 95th-percentile fingertip speed of the real recordings.

@@ -7,23 +7,17 @@
 #include <functional>
 
 #include "sim/input_error.h"
+#include "tests/sim/test_helpers.h"
 
 namespace handloop::sim {
 namespace {
 
+using testing::InputErrorMessage;
+
 using ::testing::HasSubstr;
 
-constexpr double kDeg = M_PI / 180.0;
+using testing::kDeg;
 const std::string kExamples = std::string(HANDLOOP_SOURCE_DIR) + "/scenarios/examples/";
-
-std::string MessageOf(const std::function<void()>& call) {
-  try {
-    call();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no InputError)";
-}
 
 // The smallest valid scenario, with `extra` appended at the top level.
 std::string Minimal(const std::string& extra = "") {
@@ -255,7 +249,7 @@ TEST(ScenarioTest, BadInputIsRefusedWithFileLineAndKey) {
   };
   for (const BadCase& bad : cases) {
     SCOPED_TRACE(bad.what);
-    const std::string message = MessageOf([&] { ParseScenario(bad.text, "bad.yaml"); });
+    const std::string message = InputErrorMessage([&] { ParseScenario(bad.text, "bad.yaml"); });
     EXPECT_EQ(message.rfind(bad.location, 0), 0u) << message;
     EXPECT_THAT(message, HasSubstr(bad.key));
   }
@@ -291,12 +285,12 @@ TEST(ScenarioTest, FaultsParseWithDefaultsInFileOrder) {
 }
 
 TEST(ScenarioTest, MissingFileAndRelativePaths) {
-  EXPECT_THAT(MessageOf([] { LoadScenario("/no/such/scenario.yaml"); }),
+  EXPECT_THAT(InputErrorMessage([] { LoadScenario("/no/such/scenario.yaml"); }),
               HasSubstr("/no/such/scenario.yaml"));
   // Paths resolve against the scenario's folder, not the working directory.
   const std::string text = Minimal("hand: {mesh: ../../meshes/hand_left.glb, side: left}\n");
   EXPECT_NO_THROW(ParseScenario(text, kExamples + "inline.yaml"));
-  EXPECT_THAT(MessageOf([&] { ParseScenario(text, "/tmp/elsewhere/inline.yaml"); }),
+  EXPECT_THAT(InputErrorMessage([&] { ParseScenario(text, "/tmp/elsewhere/inline.yaml"); }),
               HasSubstr("/tmp/elsewhere/inline.yaml:6: hand.mesh"));
 }
 

@@ -8,9 +8,12 @@
 
 #include "sim/input_error.h"
 #include "tests/sim/test_hands.h"
+#include "tests/sim/test_helpers.h"
 
 namespace handloop::sim {
 namespace {
+
+using testing::InputErrorMessage;
 
 using ::testing::HasSubstr;
 
@@ -22,15 +25,6 @@ std::string WriteFile(const std::string& name, const std::string& text) {
   const std::string path = dir + "/" + name;
   std::ofstream(path) << text;
   return path;
-}
-
-std::string MessageOf(const std::function<void()>& call) {
-  try {
-    call();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no InputError)";
 }
 
 TEST(SensorProfileTest, BuiltInProfilesLoadAndDiffer) {
@@ -70,20 +64,21 @@ TEST(SensorProfileTest, OverridesAreCheckedAndRecorded) {
 
 TEST(SensorProfileTest, BadKeysAndValuesNameTheKey) {
   SensorParameters parameters;
-  EXPECT_THAT(MessageOf([&] { SetSensorKey("sigma", "1", &parameters); }),
+  EXPECT_THAT(InputErrorMessage([&] { SetSensorKey("sigma", "1", &parameters); }),
               HasSubstr("unknown sensor key 'sigma'"));
-  EXPECT_THAT(MessageOf([&] { SetSensorKey("depth_noise_mm_at_300mm", "-1", &parameters); }),
-              HasSubstr("sensor key 'depth_noise_mm_at_300mm': value -1 is outside [0, 50]"));
-  EXPECT_THAT(MessageOf([&] { SetSensorKey("supersample", "0", &parameters); }),
+  EXPECT_THAT(
+      InputErrorMessage([&] { SetSensorKey("depth_noise_mm_at_300mm", "-1", &parameters); }),
+      HasSubstr("sensor key 'depth_noise_mm_at_300mm': value -1 is outside [0, 50]"));
+  EXPECT_THAT(InputErrorMessage([&] { SetSensorKey("supersample", "0", &parameters); }),
               HasSubstr("sensor key 'supersample': value 0 is outside [1, 8]"));
-  EXPECT_THAT(MessageOf([&] { SetSensorKey("supersample", "2.5", &parameters); }),
+  EXPECT_THAT(InputErrorMessage([&] { SetSensorKey("supersample", "2.5", &parameters); }),
               HasSubstr("'2.5' is not an integer"));
-  EXPECT_THAT(MessageOf([&] { SetSensorKey("albedo_hand", "nan", &parameters); }),
+  EXPECT_THAT(InputErrorMessage([&] { SetSensorKey("albedo_hand", "nan", &parameters); }),
               HasSubstr("sensor key 'albedo_hand'"));
-  EXPECT_THAT(MessageOf([&] { SetSensorKey("invalid_codes", "none", &parameters); }),
+  EXPECT_THAT(InputErrorMessage([&] { SetSensorKey("invalid_codes", "none", &parameters); }),
               HasSubstr("not one of zero, depthsense"));
   EXPECT_EQ(parameters, SensorParameters());  // nothing was half-set
-  EXPECT_THAT(MessageOf([] { LoadSensorProfile("kinect"); }),
+  EXPECT_THAT(InputErrorMessage([] { LoadSensorProfile("kinect"); }),
               HasSubstr("unknown sensor profile 'kinect' (built-in: ideal, senz3d, senz3d_harsh"));
 }
 
@@ -107,22 +102,22 @@ TEST(SensorProfileTest, UserFileStartsFromItsBase) {
 TEST(SensorProfileTest, BadFilesNameFileLineAndKey) {
   const std::string unknown =
       WriteFile("unknown.yaml", "parameters:\n  supersample: 2\n  gain: 3\n");
-  EXPECT_THAT(MessageOf([&] { LoadSensorProfile(unknown); }),
+  EXPECT_THAT(InputErrorMessage([&] { LoadSensorProfile(unknown); }),
               HasSubstr(unknown + ":3: unknown sensor key 'gain'"));
   const std::string range =
       WriteFile("range.yaml", "base: ideal\nparameters:\n  footprint_px: 9\n");
-  EXPECT_THAT(MessageOf([&] { LoadSensorProfile(range); }),
+  EXPECT_THAT(InputErrorMessage([&] { LoadSensorProfile(range); }),
               HasSubstr(range + ":3: sensor key 'footprint_px': value 9 is outside [0.5, 2]"));
   const std::string top = WriteFile("top.yaml", "nmae: x\n");
-  EXPECT_THAT(MessageOf([&] { LoadSensorProfile(top); }),
+  EXPECT_THAT(InputErrorMessage([&] { LoadSensorProfile(top); }),
               HasSubstr(top + ":1: unknown profile key 'nmae'"));
   const std::string base = WriteFile("base.yaml", "base: kinect\n");
-  EXPECT_THAT(MessageOf([&] { LoadSensorProfile(base); }),
+  EXPECT_THAT(InputErrorMessage([&] { LoadSensorProfile(base); }),
               HasSubstr("unknown base profile 'kinect'"));
   const std::string broken = WriteFile("broken.yaml", "parameters: [1, 2\n");
-  EXPECT_THAT(MessageOf([&] { LoadSensorProfile(broken); }), HasSubstr(broken + ":"));
+  EXPECT_THAT(InputErrorMessage([&] { LoadSensorProfile(broken); }), HasSubstr(broken + ":"));
   const std::string list = WriteFile("list.yaml", "parameters:\n  supersample: [1, 2]\n");
-  EXPECT_THAT(MessageOf([&] { LoadSensorProfile(list); }),
+  EXPECT_THAT(InputErrorMessage([&] { LoadSensorProfile(list); }),
               HasSubstr(list + ":2: sensor key 'supersample' needs a single value"));
 }
 
@@ -132,14 +127,14 @@ TEST(SensorProfileTest, BadFilesNameFileLineAndKey) {
 TEST(SensorProfileTest, KeysThatAreNotWordsNameFileAndLine) {
   const std::string found = std::string(HANDLOOP_SOURCE_DIR) +
                             "/tests/data/fuzz_regressions/sensor_profile_complex_key.yaml";
-  EXPECT_THAT(MessageOf([&] { LoadSensorProfile(found); }),
+  EXPECT_THAT(InputErrorMessage([&] { LoadSensorProfile(found); }),
               HasSubstr(found + ":9: keys must be plain words"));
   const std::string top = WriteFile("complex_top.yaml", "? [name]\n: x\n");
-  EXPECT_THAT(MessageOf([&] { LoadSensorProfile(top); }),
+  EXPECT_THAT(InputErrorMessage([&] { LoadSensorProfile(top); }),
               HasSubstr(top + ":1: keys must be plain words"));
   const std::string nested =
       WriteFile("complex_nested.yaml", "parameters:\n  ? {supersample: 2}\n  : 3\n");
-  EXPECT_THAT(MessageOf([&] { LoadSensorProfile(nested); }),
+  EXPECT_THAT(InputErrorMessage([&] { LoadSensorProfile(nested); }),
               HasSubstr(nested + ":2: keys must be plain words"));
 }
 

@@ -16,10 +16,7 @@ namespace {
 using testing::BitwiseEqual;
 using testing::FrontalPlane;
 
-const HandRig& BoxRig() {
-  static const HandRig rig = BuildRig(testing::MakeBoxHand(), Side::kRight);
-  return rig;
-}
+using testing::BoxRig;
 
 SceneState HandBeforeWall(double x_mm = 0.0) {
   SceneState scene;

@@ -16,10 +16,7 @@
 namespace handloop::sim {
 namespace {
 
-const HandRig& BoxRig() {
-  static const HandRig rig = BuildRig(testing::MakeBoxHand(), Side::kRight);
-  return rig;
-}
+using testing::BoxRig;
 
 // 1 s at 60 fps, with two dropped frames.
 Scenario ShortScenario() {

@@ -5,6 +5,8 @@
 #include <Eigen/Geometry>
 #include <filesystem>
 
+#include "sim/mesh_generator.h"
+
 namespace handloop::sim::testing {
 namespace {
 
@@ -65,6 +67,17 @@ HandMesh MakeBoxHand() {
     AddBox(j[joint], j[JointChild(joint)], 7, 7, joint, &mesh);
   }
   return mesh;
+}
+
+const HandRig& BoxRig() {
+  static const HandRig rig = BuildRig(MakeBoxHand(), Side::kRight);
+  return rig;
+}
+
+const HandRig& DefaultRig(Side side) {
+  static const HandRig right = BuildRig(GenerateHandMesh(HandShape(), Side::kRight), Side::kRight);
+  static const HandRig left = BuildRig(GenerateHandMesh(HandShape(), Side::kLeft), Side::kLeft);
+  return side == Side::kRight ? right : left;
 }
 
 std::string FreshTempDir(const std::string& name) {

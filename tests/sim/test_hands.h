@@ -5,6 +5,7 @@
 #include <string>
 
 #include "sim/hand_mesh.h"
+#include "sim/hand_rig.h"
 
 namespace handloop::sim::testing {
 
@@ -12,6 +13,11 @@ namespace handloop::sim::testing {
 // weighted to its bone's joint, in the canonical hand frame (fingers -y, palm facing
 // -z, thumb +x), millimetres. Not watertight as a whole; every box is.
 HandMesh MakeBoxHand();
+
+// MakeBoxHand() rigged as a right hand, built once.
+const HandRig& BoxRig();
+// The mesh generator's default hand (HandShape()) of that side, rigged, built once.
+const HandRig& DefaultRig(Side side = Side::kRight);
 
 // A fresh directory under the test temp dir, removed first if it exists.
 std::string FreshTempDir(const std::string& name);

@@ -16,6 +16,7 @@
 #include "sim/hand_rig.h"
 #include "sim/mesh_generator.h"
 #include "sim/simulated_camera.h"
+#include "tests/sim/test_helpers.h"
 #include "tracker/depth_gaussians.h"
 #include "tracker/energy.h"
 #include "tracker/gaussian_overlap.h"
@@ -24,10 +25,7 @@
 namespace handloop::tracker {
 namespace {
 
-double Env(const char* name, double fallback) {
-  const char* value = std::getenv(name);
-  return value ? std::atof(value) : fallback;
-}
+using sim::testing::EnvironmentNumber;
 
 TEST(ConvergenceSweep, DISABLED_AllPoses) {
   const sim::HandRig rig =
@@ -38,29 +36,31 @@ TEST(ConvergenceSweep, DISABLED_AllPoses) {
                               /*seed=*/21);
   const HandModel model = DefaultHandModel();
   // ANATOMICAL=1 starts from AnatomicalEnergy() instead of the paper's.
-  const EnergySettings base = Env("ANATOMICAL", 0) > 0 ? AnatomicalEnergy() : PaperEnergy();
+  const EnergySettings base =
+      EnvironmentNumber("ANATOMICAL", 0) > 0 ? AnatomicalEnergy() : PaperEnergy();
   EnergyWeights weights = base.weights;
-  weights.collision = Env("COL_W", weights.collision);
-  weights.coupling = Env("CPL_W", weights.coupling);
-  weights.abduction_flexion = Env("ABF_W", weights.abduction_flexion);
+  weights.collision = EnvironmentNumber("COL_W", weights.collision);
+  weights.coupling = EnvironmentNumber("CPL_W", weights.coupling);
+  weights.abduction_flexion = EnvironmentNumber("ABF_W", weights.abduction_flexion);
   EnergyOptions options = base.options;
-  options.coupling_ratio = Env("CPL_RATIO", options.coupling_ratio);
-  options.abduction_reduction = Env("ABF_C", options.abduction_reduction);
-  options.collision_contact = Env("COL_CONTACT", options.collision_contact);
-  options.collision_thumb_contact_scale = Env("THUMB_C", options.collision_thumb_contact_scale);
-  options.surface_depth_scale = Env("DEPTH_K", options.surface_depth_scale);
-  options.collision_sigma_scale = Env("COL_SCALE", options.collision_sigma_scale);
-  options.exclusivity.cap_scale = Env("EXCL_CAP", options.exclusivity.cap_scale);
-  options.exclusivity.sharpness = Env("EXCL_N", options.exclusivity.sharpness);
+  options.coupling_ratio = EnvironmentNumber("CPL_RATIO", options.coupling_ratio);
+  options.abduction_reduction = EnvironmentNumber("ABF_C", options.abduction_reduction);
+  options.collision_contact = EnvironmentNumber("COL_CONTACT", options.collision_contact);
+  options.collision_thumb_contact_scale =
+      EnvironmentNumber("THUMB_C", options.collision_thumb_contact_scale);
+  options.surface_depth_scale = EnvironmentNumber("DEPTH_K", options.surface_depth_scale);
+  options.collision_sigma_scale = EnvironmentNumber("COL_SCALE", options.collision_sigma_scale);
+  options.exclusivity.cap_scale = EnvironmentNumber("EXCL_CAP", options.exclusivity.cap_scale);
+  options.exclusivity.sharpness = EnvironmentNumber("EXCL_N", options.exclusivity.sharpness);
   const double collision_scale = options.collision_sigma_scale;
-  const int seeds = static_cast<int>(Env("SEEDS", 4));
+  const int seeds = static_cast<int>(EnvironmentNumber("SEEDS", 4));
   OptimizerConfig config;
   config.iterations = 30;
-  config.joint_step = Env("JOINT_STEP", config.joint_step);
-  config.global_rotation_step = Env("ROT_STEP", config.global_rotation_step);
-  config.translation_step_mm = Env("TRANS_STEP", config.translation_step_mm);
-  config.grow = Env("GROW", config.grow);
-  config.shrink = Env("SHRINK", config.shrink);
+  config.joint_step = EnvironmentNumber("JOINT_STEP", config.joint_step);
+  config.global_rotation_step = EnvironmentNumber("ROT_STEP", config.global_rotation_step);
+  config.translation_step_mm = EnvironmentNumber("TRANS_STEP", config.translation_step_mm);
+  config.grow = EnvironmentNumber("GROW", config.grow);
+  config.shrink = EnvironmentNumber("SHRINK", config.shrink);
   const std::vector<std::string> poses = {"open",    "relaxed", "count_5", "tiger_grasp",
                                           "count_1", "count_2", "count_3", "count_4",
                                           "fist",    "pinch",   "point",   "v_sign"};
@@ -94,7 +94,7 @@ TEST(ConvergenceSweep, DISABLED_AllPoses) {
     const OptimizerResult from_truth = MaximizeEnergy(energy, truth, config);
     std::printf("%-12s truth E %.4f | from truth: E %.4f err %5.2f |", name.c_str(), truth_energy,
                 from_truth.energy, error(from_truth.pose));
-    if (Env("DEBUG", 0) > 0) {
+    if (EnvironmentNumber("DEBUG", 0) > 0) {
       EnergyParts t, f;
       energy.Evaluate(truth, nullptr, &t);
       energy.Evaluate(from_truth.pose, nullptr, &f);
@@ -124,7 +124,7 @@ TEST(ConvergenceSweep, DISABLED_AllPoses) {
                     m.limits - t.limits, m.coupling - t.coupling);
       }
     }
-    if (Env("DEBUG", 0) > 1) {
+    if (EnvironmentNumber("DEBUG", 0) > 1) {
       // The collision pairs at the truth and at the pose found, largest first.
       CollisionTerm collision(model, collision_scale, options.collision_contact,
                               options.collision_thumb_contact_scale);
@@ -147,7 +147,7 @@ TEST(ConvergenceSweep, DISABLED_AllPoses) {
         std::printf("\n");
       }
     }
-    if (Env("SCAN", 0) > 0) {
+    if (EnvironmentNumber("SCAN", 0) > 0) {
       // E along single finger DOFs through the truth.
       for (int dof : {kRingMcpFlex, kRingPipFlex, kPinkyMcpFlex, kPinkyPipFlex, kMiddleMcpFlex,
                       kIndexMcpFlex}) {
@@ -163,7 +163,7 @@ TEST(ConvergenceSweep, DISABLED_AllPoses) {
         std::printf("\n");
       }
     }
-    if (Env("DEBUG", 0) > 2) {
+    if (EnvironmentNumber("DEBUG", 0) > 2) {
       // Pairs pressed into each other at the truth: centre distance against the sum of
       // the radii.
       CollisionTerm collision(model, collision_scale, options.collision_contact,
@@ -202,7 +202,7 @@ TEST(ConvergenceSweep, DISABLED_AllPoses) {
       const OptimizerResult test_result = MaximizeEnergy(energy, start, config);
       const double after = error(test_result.pose);
       std::printf(" test %5.2f->%5.2f (E %.4f) |", error(start), after, test_result.energy);
-      if (Env("DEBUG", 0) > 0) {
+      if (EnvironmentNumber("DEBUG", 0) > 0) {
         std::printf("\n  test start: ");
         for (int dof = 0; dof < kNumDofs; ++dof) {
           const double d = start[dof] - truth[dof];
@@ -231,7 +231,7 @@ TEST(ConvergenceSweep, DISABLED_AllPoses) {
                       b.total - a.total, b.similarity - a.similarity, b.collision - a.collision,
                       b.coupling - a.coupling, b.abduction_flexion - a.abduction_flexion);
         }
-        if (Env("PERG", 0) > 0) {
+        if (EnvironmentNumber("PERG", 0) > 0) {
           // E_sim of each model Gaussian alone (no exclusivity), truth against result.
           std::printf("\n  per Gaussian (result - truth):");
           for (size_t g = 0; g < model.gaussians.size(); ++g) {

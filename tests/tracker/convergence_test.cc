@@ -13,6 +13,7 @@
 #include "sim/hand_rig.h"
 #include "sim/mesh_generator.h"
 #include "sim/simulated_camera.h"
+#include "tests/sim/test_hands.h"
 #include "tracker/depth_gaussians.h"
 #include "tracker/energy.h"
 #include "tracker/optimizer.h"
@@ -20,11 +21,7 @@
 namespace handloop::tracker {
 namespace {
 
-const sim::HandRig& DefaultRig() {
-  static const sim::HandRig rig =
-      sim::BuildRig(sim::GenerateHandMesh(sim::HandShape(), sim::Side::kRight), sim::Side::kRight);
-  return rig;
-}
+using sim::testing::DefaultRig;
 
 double MeanFingertipError(const std::array<Eigen::Vector3d, kNumKeypoints>& estimate,
                           const std::array<Eigen::Vector3d, sim::kNumKeypoints>& truth) {

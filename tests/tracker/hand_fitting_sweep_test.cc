@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "tests/sim/test_helpers.h"
 #include "tests/tracker/simulated_frames.h"
 #include "tracker/hand_fitting.h"
 #include "tracker/tracker.h"
@@ -17,10 +18,7 @@
 namespace handloop::tracker {
 namespace {
 
-double Env(const char* name, double fallback) {
-  const char* value = std::getenv(name);
-  return value ? std::atof(value) : fallback;
-}
+using sim::testing::EnvironmentNumber;
 
 struct Sequence {
   std::vector<cv::Mat> depth;
@@ -38,7 +36,8 @@ Sequence Render(const sim::HandShape& shape) {
   for (int i = 0; i < frames; ++i) {
     const double t = i / double(frames - 1);
     sim::SceneState scene = NamedPoseScene("relaxed", 30 - 20 * t, 400 - 30 * t, 0.2 * t);
-    if (Env("OPEN", 0) > 0) scene = NamedPoseScene("open", 50, Env("OPEN", 0));
+    if (EnvironmentNumber("OPEN", 0) > 0)
+      scene = NamedPoseScene("open", 50, EnvironmentNumber("OPEN", 0));
     sim::CapturedFrame frame;
     camera.Capture(scene, i, i / 60.0, &frame);
     s.depth.push_back(frame.sensor.depth.clone());
@@ -59,11 +58,11 @@ double Track(const Sequence& s, TrackerConfig config, HandScales* fitted, double
       if (fit_ms) *fit_ms = result.timings.hand_fit_ms;
     }
     if (static_cast<int>(i) >= skip) error += MeanFingertipError(result.keypoints, s.truth[i]);
-    if (Env("DEBUG", 0) > 0) {
+    if (EnvironmentNumber("DEBUG", 0) > 0) {
       std::printf("  frame %zu: %s E %.4f err %.2f\n", i,
                   std::string(TrackingStatusName(result.status)).c_str(), result.energy,
                   MeanFingertipError(result.keypoints, s.truth[i]));
-      if (Env("DEBUG", 0) > 1) {
+      if (EnvironmentNumber("DEBUG", 0) > 1) {
         for (int dof = 0; dof < kNumDofs; ++dof) {
           const double d = result.pose[dof] - s.poses[i][dof];
           std::printf(" %.*s %.1f", static_cast<int>(GetDofInfo(dof).name.size()),
@@ -81,11 +80,11 @@ sim::HandShape Shape(const std::string& name) {
   if (name == "small") {
     shape.length_mm = 160.0;
     shape.palm_width_mm = 74.0;
-    shape.finger_thickness = Env("THICK", 0.85);
+    shape.finger_thickness = EnvironmentNumber("THICK", 0.85);
   } else if (name == "large") {
     shape.length_mm = 205.0;
     shape.palm_width_mm = 95.0;
-    shape.finger_thickness = Env("THICK", 1.15);
+    shape.finger_thickness = EnvironmentNumber("THICK", 1.15);
   }
   return shape;
 }
@@ -115,13 +114,14 @@ TEST(HandFittingSweep, DISABLED_FixedScales) {
     }
     TrackerConfig config = DepthOnlyConfig();
     config.hand_fit.enabled = true;
-    config.hand_fit.frames = static_cast<int>(Env("FRAMES", config.hand_fit.frames));
+    config.hand_fit.frames = static_cast<int>(EnvironmentNumber("FRAMES", config.hand_fit.frames));
     config.hand_fit.pose_iterations =
-        static_cast<int>(Env("FIT_ITER", config.hand_fit.pose_iterations));
-    config.hand_fit.steps = static_cast<int>(Env("FIT_STEPS", config.hand_fit.steps));
-    config.hand_fit.rounds = static_cast<int>(Env("FIT_ROUNDS", config.hand_fit.rounds));
-    config.hand_fit.min_scale = Env("FIT_MIN", config.hand_fit.min_scale);
-    config.hand_fit.max_scale = Env("FIT_MAX", config.hand_fit.max_scale);
+        static_cast<int>(EnvironmentNumber("FIT_ITER", config.hand_fit.pose_iterations));
+    config.hand_fit.steps = static_cast<int>(EnvironmentNumber("FIT_STEPS", config.hand_fit.steps));
+    config.hand_fit.rounds =
+        static_cast<int>(EnvironmentNumber("FIT_ROUNDS", config.hand_fit.rounds));
+    config.hand_fit.min_scale = EnvironmentNumber("FIT_MIN", config.hand_fit.min_scale);
+    config.hand_fit.max_scale = EnvironmentNumber("FIT_MAX", config.hand_fit.max_scale);
     HandScales fitted;
     double ms = 0;
     const double error = Track(s, config, &fitted, &ms);
@@ -146,7 +146,7 @@ TEST(HandFittingSweep, DISABLED_ScoreLines) {
     const HandScales truth = {shape.length_mm / 185.0, shape.palm_width_mm / 85.0,
                               shape.palm_width_mm / 85.0 * shape.finger_thickness};
     TrackerConfig config = DepthOnlyConfig();
-    const int n = static_cast<int>(Env("FRAMES", 5));
+    const int n = static_cast<int>(EnvironmentNumber("FRAMES", 5));
     std::vector<HandFitFrame> tracked, true_frames;
     Tracker tracker(CameraIntrinsics(), config);
     for (int i = 0; i < n; ++i) {
@@ -156,7 +156,7 @@ TEST(HandFittingSweep, DISABLED_ScoreLines) {
       true_frames.push_back({image, s.poses[i], std::nullopt});
     }
     HandFitConfig fit;
-    fit.pose_iterations = static_cast<int>(Env("ITER", fit.pose_iterations));
+    fit.pose_iterations = static_cast<int>(EnvironmentNumber("ITER", fit.pose_iterations));
     std::vector<Energy> energies;
     std::vector<Pose> tracked_poses, true_poses;
     for (int i = 0; i < n; ++i) {

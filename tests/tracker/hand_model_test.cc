@@ -12,17 +12,10 @@
 #include "sim/hand_rig.h"
 #include "sim/mesh_generator.h"
 #include "sim/skinning.h"
+#include "tests/sim/test_hands.h"
 
 namespace handloop::tracker {
 namespace {
-
-const sim::HandRig& SimRig(sim::Side side) {
-  static const sim::HandRig right =
-      sim::BuildRig(sim::GenerateHandMesh(sim::HandShape(), sim::Side::kRight), sim::Side::kRight);
-  static const sim::HandRig left =
-      sim::BuildRig(sim::GenerateHandMesh(sim::HandShape(), sim::Side::kLeft), sim::Side::kLeft);
-  return side == sim::Side::kRight ? right : left;
-}
 
 // Signed distance from a point to the union of the model's 1-sigma spheres (exact
 // outside the union, a lower bound on the depth inside), and the nearest sphere.
@@ -155,7 +148,7 @@ SurfaceFit FitToMesh(const HandModel& model, const sim::HandRig& rig) {
 
 TEST(HandModel, DefaultSkeletonIsTheSimulatorsDefaultHand) {
   for (const sim::Side side : {sim::Side::kRight, sim::Side::kLeft}) {
-    const sim::HandRig& rig = SimRig(side);
+    const sim::HandRig& rig = sim::testing::DefaultRig(side);
     const Skeleton skeleton =
         DefaultHandModel(side == sim::Side::kRight ? Side::kRight : Side::kLeft).skeleton;
     double worst_joint = 0.0, worst_axis = 0.0;
@@ -205,8 +198,9 @@ TEST(HandModel, DefaultModelHasGaussiansOnEveryPartAndBone) {
 // cylindrical phalanges exactly, hence the tolerances.
 TEST(HandModel, OneSigmaSpheresApproximateTheDefaultMeshSurface) {
   for (const sim::Side side : {sim::Side::kRight, sim::Side::kLeft}) {
-    const SurfaceFit fit = FitToMesh(
-        DefaultHandModel(side == sim::Side::kRight ? Side::kRight : Side::kLeft), SimRig(side));
+    const SurfaceFit fit =
+        FitToMesh(DefaultHandModel(side == sim::Side::kRight ? Side::kRight : Side::kLeft),
+                  sim::testing::DefaultRig(side));
     EXPECT_LT(fit.mean_abs_distance, 1.5);
     EXPECT_LT(std::abs(fit.mean_signed_distance), 1.0);
     EXPECT_GT(fit.covered, 0.85);
@@ -232,7 +226,7 @@ TEST(HandModel, OneSigmaSpheresApproximateTheDefaultMeshSurface) {
 // carry its part label.
 TEST(HandModel, GaussianLabelsAreThePartsOfTheMeshTheyCover) {
   for (const sim::Side side : {sim::Side::kRight, sim::Side::kLeft}) {
-    const sim::HandRig& rig = SimRig(side);
+    const sim::HandRig& rig = sim::testing::DefaultRig(side);
     const HandModel model =
         DefaultHandModel(side == sim::Side::kRight ? Side::kRight : Side::kLeft);
     const std::vector<PosedGaussian> spheres =
@@ -385,7 +379,7 @@ namespace {
 // Diagnostic (disabled): for each Gaussian, the signed distance of the mesh vertices
 // nearest to it (negative: the sphere reaches beyond the mesh there).
 TEST(HandModel, DISABLED_PerGaussianFit) {
-  const sim::HandRig& rig = SimRig(sim::Side::kRight);
+  const sim::HandRig& rig = sim::testing::DefaultRig(sim::Side::kRight);
   const HandModel model = DefaultHandModel();
   const std::vector<PosedGaussian> spheres =
       PoseGaussians(model, ForwardKinematics(model.skeleton, Pose::Zero()));

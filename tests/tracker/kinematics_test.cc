@@ -14,12 +14,14 @@
 #include "sim/mesh_generator.h"
 #include "sim/random.h"
 #include "sim/skinning.h"
+#include "tests/sim/test_hands.h"
+#include "tests/sim/test_helpers.h"
 #include "tracker/hand_model.h"
 
 namespace handloop::tracker {
 namespace {
 
-constexpr double kDeg = M_PI / 180.0;
+using sim::testing::kDeg;
 
 const HandModel& RightModel() {
   static const HandModel model = DefaultHandModel(Side::kRight);
@@ -29,14 +31,6 @@ const HandModel& RightModel() {
 const HandModel& LeftModel() {
   static const HandModel model = DefaultHandModel(Side::kLeft);
   return model;
-}
-
-const sim::HandRig& SimRig(sim::Side side) {
-  static const sim::HandRig right =
-      sim::BuildRig(sim::GenerateHandMesh(sim::HandShape(), sim::Side::kRight), sim::Side::kRight);
-  static const sim::HandRig left =
-      sim::BuildRig(sim::GenerateHandMesh(sim::HandShape(), sim::Side::kLeft), sim::Side::kLeft);
-  return side == sim::Side::kRight ? right : left;
 }
 
 // Uniform in [lower, upper) as a pure function of (sample, dof) (splitmix64's
@@ -297,7 +291,7 @@ TEST(Kinematics, ThumbCmcFlexesAcrossThePalmAndAbductsInFrontOfIt) {
 // axis-order mistake moves fingertips by centimetres.
 TEST(Kinematics, KeypointsMatchTheSimulatorForTheSamePose) {
   for (const sim::Side side : {sim::Side::kRight, sim::Side::kLeft}) {
-    const sim::HandRig& rig = SimRig(side);
+    const sim::HandRig& rig = sim::testing::DefaultRig(side);
     const Skeleton& skeleton =
         side == sim::Side::kRight ? RightModel().skeleton : LeftModel().skeleton;
     std::vector<Pose> poses;

@@ -18,7 +18,7 @@ DecisionForest DepthSplitForest() {
   DecisionForest forest(config);
   DecisionTree tree;
   ForestNode root;
-  root.v[0] = 1e8f;  // 1e8 / d pixels: always off the image
+  root.v[0] = 1e7f;  // 1e7 / d pixels: always off the image
   root.threshold = 400.0f - kForestBackgroundMm;
   root.left = 1;
   ForestNode near_leaf, far_leaf;

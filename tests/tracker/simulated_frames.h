@@ -12,17 +12,14 @@
 #include "sim/hand_rig.h"
 #include "sim/mesh_generator.h"
 #include "sim/simulated_camera.h"
+#include "tests/sim/test_hands.h"
 #include "tracker/pose.h"
 #include "tracker/tracker.h"
 #include "tracker/tracker_config.h"
 
 namespace handloop::tracker {
 
-inline const sim::HandRig& DefaultRig() {
-  static const sim::HandRig rig =
-      sim::BuildRig(sim::GenerateHandMesh(sim::HandShape(), sim::Side::kRight), sim::Side::kRight);
-  return rig;
-}
+using sim::testing::DefaultRig;
 
 // A named pose at (0, y, z) mm, palm toward the camera, rotated by roll about the
 // camera's axis.

@@ -8,7 +8,9 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <string>
 
+#include "sim/harness_metrics.h"
 #include "sim/report_comparison.h"
 
 namespace handloop::cli {
@@ -39,6 +41,11 @@ Command AddSoakCommand(CLI::App& parent);
 
 // The tracker's KEY=VALUE settings as a help footer (run, suite, track).
 void AddTrackerKeysFooter(CLI::App* app);
+
+// A metric of a run for the console: printf `format` of its value, "n/a" when the run
+// has no such metric or it is not finite (run, suite, track).
+std::string MetricFigure(const sim::ScenarioMetrics& metrics, const std::string& name,
+                         const char* format = "%.2f");
 
 // compare's tolerance options, shared with suite --baseline.
 void AddComparisonToleranceOptions(CLI::App* app, sim::ComparisonTolerances* tolerances);

@@ -13,8 +13,6 @@
 namespace handloop::cli {
 namespace {
 
-constexpr double kDegree = M_PI / 180.0;
-
 // The default right hand: from the source tree when run from a build, else installed.
 std::string DefaultMeshPath() {
   const std::filesystem::path source =
@@ -77,7 +75,7 @@ std::vector<sim::Primitive> ScenePrimitives(const SceneOptions& options) {
 sim::HandPose PlacedPose(const sim::HandPose& articulation, const SceneOptions& options) {
   sim::HandPose pose = articulation;
   const Eigen::Vector3d position = ParseTriple(options.position_mm, "--position-mm");
-  const Eigen::Vector3d rotation = ParseTriple(options.rotation_deg, "--rotation-deg") * kDegree;
+  const Eigen::Vector3d rotation = ParseDegreesTriple(options.rotation_deg, "--rotation-deg");
   for (int i = 0; i < 3; ++i) {
     pose.dofs[i] = position[i];
     pose.dofs[3 + i] = rotation[i];

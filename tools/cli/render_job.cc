@@ -216,10 +216,14 @@ Eigen::Vector3d ParseTriple(const std::string& text, const std::string& option) 
   return {values[0], values[1], values[2]};
 }
 
+Eigen::Vector3d ParseDegreesTriple(const std::string& text, const std::string& option) {
+  return ParseTriple(text, option) * kDegree;
+}
+
 Eigen::Isometry3d CameraFromWorld(const CameraOptions& options) {
   const Eigen::Vector3d position = ParseTriple(options.position_mm, "--camera-position-mm");
   const Eigen::Vector3d rotation =
-      ParseTriple(options.rotation_deg, "--camera-rotation-deg") * kDegree;
+      ParseDegreesTriple(options.rotation_deg, "--camera-rotation-deg");
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();
   world_from_camera.linear() = sim::EulerXyzToMatrix(rotation.x(), rotation.y(), rotation.z());
   world_from_camera.translation() = position;

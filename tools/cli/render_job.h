@@ -52,6 +52,8 @@ std::vector<double> ParseNumberList(const std::string& text, size_t count,
                                     const std::string& option);
 // "X,Y,Z" -> vector.
 Eigen::Vector3d ParseTriple(const std::string& text, const std::string& option);
+// "X,Y,Z" in degrees (the --*-rotation-deg options) -> radians.
+Eigen::Vector3d ParseDegreesTriple(const std::string& text, const std::string& option);
 
 struct RenderFrame {
   std::string pose_name;

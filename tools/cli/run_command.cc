@@ -27,14 +27,6 @@ void WriteText(const std::filesystem::path& path, const std::string& text) {
   if (!out) throw sim::InputError("cannot write " + path.string());
 }
 
-std::string Figure(const sim::ScenarioMetrics& metrics, const std::string& name) {
-  const auto found = metrics.values.find(name);
-  if (found == metrics.values.end() || !std::isfinite(found->second)) return "n/a";
-  char text[32];
-  std::snprintf(text, sizeof text, "%.2f", found->second);
-  return text;
-}
-
 // One line per failed criterion, then the verdict.
 void PrintSummary(const sim::ScenarioResult& result, const std::string& report) {
   for (const sim::CriterionResult& criterion : result.criteria) {
@@ -42,16 +34,16 @@ void PrintSummary(const sim::ScenarioResult& result, const std::string& report) 
     std::cout << "  " << (criterion.optional ? "optional criterion" : "criterion") << " "
               << criterion.metric << (criterion.min ? " >= " + std::to_string(*criterion.min) : "")
               << (criterion.max ? " <= " + std::to_string(*criterion.max) : "") << " failed: value "
-              << Figure(result.metrics, criterion.metric) << " (" << criterion.where.Text()
+              << MetricFigure(result.metrics, criterion.metric) << " (" << criterion.where.Text()
               << ")\n";
   }
   std::cout << "scenario " << result.name << ": " << (result.passed ? "passed" : "failed")
             << " (expected " << (result.expect_pass ? "pass" : "fail") << ": "
             << (result.as_expected ? "as expected" : "NOT as expected") << "); "
             << result.run.frames.size() << " frames, tip error mean "
-            << Figure(result.metrics, "tip_error_mm_mean") << " mm, "
-            << Figure(result.metrics, "pct_frames_tip_error_below_mm.20")
-            << "% < 20 mm, tracker p95 " << Figure(result.metrics, "tracker_ms_p95")
+            << MetricFigure(result.metrics, "tip_error_mm_mean") << " mm, "
+            << MetricFigure(result.metrics, "pct_frames_tip_error_below_mm.20")
+            << "% < 20 mm, tracker p95 " << MetricFigure(result.metrics, "tracker_ms_p95")
             << " ms; report in " << report << "\n";
 }
 
@@ -151,6 +143,15 @@ Command AddRunCommand(CLI::App& parent) {
             const bool regressed = comparison && comparison->regressions > 0;
             return result.as_expected && !regressed ? kExitOk : kExitCheckFailed;
           }};
+}
+
+std::string MetricFigure(const sim::ScenarioMetrics& metrics, const std::string& name,
+                         const char* format) {
+  const auto found = metrics.values.find(name);
+  if (found == metrics.values.end() || !std::isfinite(found->second)) return "n/a";
+  char text[32];
+  std::snprintf(text, sizeof text, format, found->second);
+  return text;
 }
 
 }  // namespace handloop::cli

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "sim/harness.h"
+#include "sim/internal/json_lines.h"
 #include "sim/scenario_rig.h"
 #include "sim/soak.h"
 #include "tools/adapter/tracker_adapter.h"
@@ -19,6 +20,7 @@ namespace handloop::cli {
 namespace {
 
 using nlohmann::json;
+using sim::internal::NumberOrNull;
 
 constexpr int kBlockFrames = 100;  // frames per entry of the report's series
 
@@ -28,8 +30,6 @@ std::string Fixed(double value, int digits = 2) {
   std::snprintf(text, sizeof text, "%.*f", digits, value);
   return text;
 }
-
-json Number(double value) { return std::isfinite(value) ? json(value) : json(nullptr); }
 
 // Per block of kBlockFrames: the largest RSS and the mean times of tracked frames.
 struct Block {
@@ -72,10 +72,10 @@ json SoakJson(const sim::Scenario& scenario, const sim::SoakOptions& options,
   json blocks = json::array();
   for (const Block& b : Blocks(r)) {
     blocks.push_back({{"first_frame", b.first},
-                      {"rss_max_mb", Number(b.rss_max_mb)},
-                      {"tracker_ms_mean", Number(b.tracker_ms)},
-                      {"frame_ms_mean", Number(b.frame_ms)},
-                      {"tip_error_mm_mean", Number(b.tip_error_mm)},
+                      {"rss_max_mb", NumberOrNull(b.rss_max_mb)},
+                      {"tracker_ms_mean", NumberOrNull(b.tracker_ms)},
+                      {"frame_ms_mean", NumberOrNull(b.frame_ms)},
+                      {"tip_error_mm_mean", NumberOrNull(b.tip_error_mm)},
                       {"frames_lost", b.lost}});
   }
   return {
@@ -96,13 +96,14 @@ json SoakJson(const sim::Scenario& scenario, const sim::SoakOptions& options,
         {"max", r.rss_max_mb},
         {"growth_after_warmup", r.rss_growth_mb}}},
       {"tracker_ms_mean",
-       {{"first", Number(r.tracker_ms_first)}, {"last", Number(r.tracker_ms_last)}}},
-      {"frame_ms_mean", {{"first", Number(r.frame_ms_first)}, {"last", Number(r.frame_ms_last)}}},
+       {{"first", NumberOrNull(r.tracker_ms_first)}, {"last", NumberOrNull(r.tracker_ms_last)}}},
+      {"frame_ms_mean",
+       {{"first", NumberOrNull(r.frame_ms_first)}, {"last", NumberOrNull(r.frame_ms_last)}}},
       {"evaluations_per_frame_mean",
-       {{"first", Number(r.evaluations_first)}, {"last", Number(r.evaluations_last)}}},
-      {"time_drift", Number(r.time_drift)},
+       {{"first", NumberOrNull(r.evaluations_first)}, {"last", NumberOrNull(r.evaluations_last)}}},
+      {"time_drift", NumberOrNull(r.time_drift)},
       {"frames_lost", r.frames_lost},
-      {"tip_error_mm_mean", Number(r.tip_error_mm_mean)},
+      {"tip_error_mm_mean", NumberOrNull(r.tip_error_mm_mean)},
       {"verdict", {{"rss_flat", r.rss_flat}, {"time_flat", r.time_flat}, {"passed", r.rss_flat}}},
       {"wall_s", r.wall_s},
       {"blocks", blocks}};

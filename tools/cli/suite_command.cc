@@ -104,32 +104,26 @@ std::vector<sim::Scenario> LoadSuite(const std::vector<fs::path>& files,
   return scenarios;
 }
 
-std::string Figure(const sim::ScenarioResult& result, const std::string& name, const char* format) {
-  const auto found = result.metrics.values.find(name);
-  if (found == result.metrics.values.end() || !std::isfinite(found->second)) return "n/a";
-  char text[32];
-  std::snprintf(text, sizeof text, format, found->second);
-  return text;
-}
-
 std::string ScenarioLine(const sim::ScenarioResult& result) {
   const std::string verdict =
       std::string(result.passed ? "passed" : "failed") + (!result.as_expected  ? " UNEXPECTED"
                                                           : result.expect_pass ? ""
                                                                                : " (expected)");
   char text[256];
-  std::snprintf(
-      text, sizeof text, "%-28s %-18s tip mean %7s mm  %6s%% < 20 mm  %4zu frames  %6.1f s",
-      result.name.c_str(), verdict.c_str(), Figure(result, "tip_error_mm_mean", "%.2f").c_str(),
-      Figure(result, "pct_frames_tip_error_below_mm.20", "%.1f").c_str(), result.run.frames.size(),
-      result.run.wall_s);
+  std::snprintf(text, sizeof text,
+                "%-28s %-18s tip mean %7s mm  %6s%% < 20 mm  %4zu frames  %6.1f s",
+                result.name.c_str(), verdict.c_str(),
+                MetricFigure(result.metrics, "tip_error_mm_mean", "%.2f").c_str(),
+                MetricFigure(result.metrics, "pct_frames_tip_error_below_mm.20", "%.1f").c_str(),
+                result.run.frames.size(), result.run.wall_s);
   std::string line = text;
   for (const sim::CriterionResult& criterion : result.criteria) {
     if (criterion.passed || (criterion.optional && result.as_expected)) continue;
     line += "\n    " + std::string(criterion.optional ? "optional criterion " : "criterion ") +
             criterion.metric + (criterion.min ? " >= " + std::to_string(*criterion.min) : "") +
             (criterion.max ? " <= " + std::to_string(*criterion.max) : "") + " failed: value " +
-            Figure(result, criterion.metric, "%.3f") + " (" + criterion.where.Text() + ")";
+            MetricFigure(result.metrics, criterion.metric, "%.3f") + " (" + criterion.where.Text() +
+            ")";
   }
   return line;
 }

@@ -23,15 +23,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Figure(const sim::ScenarioMetrics& metrics, const std::string& name,
-                   const char* format = "%.2f") {
-  const auto found = metrics.values.find(name);
-  if (found == metrics.values.end() || !std::isfinite(found->second)) return "n/a";
-  char text[32];
-  std::snprintf(text, sizeof text, format, found->second);
-  return text;
-}
-
 // The recording's name: its directory's, with or without a trailing slash.
 std::string RecordingName(const fs::path& dir) {
   fs::path normal = fs::absolute(dir).lexically_normal();
@@ -130,14 +121,14 @@ Command AddTrackCommand(CLI::App& parent) {
             const sim::ScenarioMetrics& metrics = result.metrics;
             std::cout << "track " << result.name << " (" << recording.layout << " layout, "
                       << recording.frames.size() << " frames at " << recording.fps
-                      << " fps): tracked " << Figure(metrics, "frames_tracked", "%.0f") << ", lost "
-                      << Figure(metrics, "frames_lost", "%.0f") << ", tracker p95 "
-                      << Figure(metrics, "tracker_ms_p95") << " ms";
+                      << " fps): tracked " << MetricFigure(metrics, "frames_tracked", "%.0f")
+                      << ", lost " << MetricFigure(metrics, "frames_lost", "%.0f")
+                      << ", tracker p95 " << MetricFigure(metrics, "tracker_ms_p95") << " ms";
             if (annotations) {
-              std::cout << "; " << Figure(metrics, "frames_scored", "%.0f") << " frames scored ("
-                        << annotations->format << "): tip error mean "
-                        << Figure(metrics, "tip_error_mm_mean") << " mm, "
-                        << Figure(metrics, "pct_frames_tip_error_below_mm.20") << "% < 20 mm";
+              std::cout << "; " << MetricFigure(metrics, "frames_scored", "%.0f")
+                        << " frames scored (" << annotations->format << "): tip error mean "
+                        << MetricFigure(metrics, "tip_error_mm_mean") << " mm, "
+                        << MetricFigure(metrics, "pct_frames_tip_error_below_mm.20") << "% < 20 mm";
             }
             std::cout << "; report in " << options->report << "\n";
             return kExitOk;

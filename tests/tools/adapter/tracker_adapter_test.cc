@@ -11,9 +11,12 @@
 #include "sim/harness_evaluation.h"
 #include "sim/input_error.h"
 #include "sim/scenario_rig.h"
+#include "tests/sim/test_helpers.h"
 
 namespace handloop::adapter {
 namespace {
+
+using sim::testing::InputErrorMessage;
 
 using ::testing::HasSubstr;
 
@@ -41,15 +44,6 @@ const sim::HandRig& DefaultRig() {
 sim::ScenarioResult RunLoop(const sim::Scenario& scenario,
                             const sim::HarnessOptions& options = {}) {
   return sim::EvaluateScenario(scenario, &DefaultRig(), RealTrackerFactory(), options);
-}
-
-std::string MessageOf(const std::function<void()>& call) {
-  try {
-    call();
-  } catch (const sim::InputError& error) {
-    return error.what();
-  }
-  return "(no InputError)";
 }
 
 TEST(TrackerAdapterTest, RealTrackerRunsAShortScenarioEndToEnd) {
@@ -80,7 +74,7 @@ TEST(TrackerAdapterTest, RealTrackerRunsAShortScenarioEndToEnd) {
 TEST(TrackerAdapterTest, LateFusionWithoutAForestIsRefusedNamingIt) {
   const sim::Scenario scenario = sim::ParseScenario(
       ShortScenario("  particles: 2\n  forest: /nonexistent/x.forest\n"), "dir/short.yaml");
-  const std::string message = MessageOf([&] { RunLoop(scenario); });
+  const std::string message = InputErrorMessage([&] { RunLoop(scenario); });
   EXPECT_THAT(message, HasSubstr("dir/short.yaml: tracker: decision forest /nonexistent/x.forest"));
   EXPECT_THAT(message, HasSubstr("mode=depth_only"));
   // Depth-only needs none.
@@ -117,21 +111,23 @@ TEST(TrackerAdapterTest, OutputHashIsTheSameAcrossRunsAndThreadCounts) {
 TEST(TrackerAdapterTest, BadTrackerSettingsAreRefusedWithFileAndLine) {
   const sim::Scenario unknown =
       sim::ParseScenario(ShortScenario("  particles: 2\n  particlez: 3\n"), "dir/short.yaml");
-  std::string message = MessageOf([&] { RunLoop(unknown); });
+  std::string message = InputErrorMessage([&] { RunLoop(unknown); });
   EXPECT_THAT(message, HasSubstr("dir/short.yaml:9: tracker.particlez:"));
   EXPECT_THAT(message, HasSubstr("unknown tracker key"));
 
   const sim::Scenario out_of_range =
       sim::ParseScenario(ShortScenario("  particles: 0\n"), "dir/short.yaml");
-  EXPECT_THAT(MessageOf([&] { RunLoop(out_of_range); }),
+  EXPECT_THAT(InputErrorMessage([&] { RunLoop(out_of_range); }),
               HasSubstr("dir/short.yaml:8: tracker.particles:"));
 
   const sim::Scenario good = sim::ParseScenario(ShortScenario(), "dir/short.yaml");
   sim::HarnessOptions options;
   options.tracker_overrides = {"particlez=3"};
-  EXPECT_THAT(MessageOf([&] { RunLoop(good, options); }), HasSubstr("--tracker particlez=3:"));
+  EXPECT_THAT(InputErrorMessage([&] { RunLoop(good, options); }),
+              HasSubstr("--tracker particlez=3:"));
   options.tracker_overrides = {"particles"};
-  EXPECT_THAT(MessageOf([&] { RunLoop(good, options); }), HasSubstr("--tracker particles:"));
+  EXPECT_THAT(InputErrorMessage([&] { RunLoop(good, options); }),
+              HasSubstr("--tracker particles:"));
 }
 
 TEST(TrackerAdapterTest, CommandLineSettingsComeAfterTheScenarios) {

@@ -19,7 +19,7 @@ using ::testing::HasSubstr;
 
 using testing::ReadText;
 using Result = testing::CliResult;
-const auto& Handloop = testing::RunHandloop;
+using testing::RunHandloop;
 
 class CompareCommandTest : public ::testing::Test {
  protected:
@@ -35,7 +35,7 @@ class CompareCommandTest : public ::testing::Test {
   fs::path Run(const std::string& name) {
     const fs::path report = dir_ / name;
     const Result result =
-        Handloop("run " + (dir_ / "wave.yaml").string() + " --report " + report.string());
+        RunHandloop("run " + (dir_ / "wave.yaml").string() + " --report " + report.string());
     EXPECT_EQ(result.exit_code, 0) << result.output;
     return report;
   }
@@ -45,9 +45,9 @@ class CompareCommandTest : public ::testing::Test {
 TEST_F(CompareCommandTest, TheSameTrackerTwiceHasNoRegressions) {
   const fs::path a = Run("a"), b = Run("b"), c = Run("c");
   const fs::path markdown = dir_ / "comment.md";
-  const Result result =
-      Handloop("compare " + a.string() + " " + (b / "report.json").string() + " --base-run " +
-               c.string() + " --candidate-run " + a.string() + " --markdown " + markdown.string());
+  const Result result = RunHandloop("compare " + a.string() + " " + (b / "report.json").string() +
+                                    " --base-run " + c.string() + " --candidate-run " + a.string() +
+                                    " --markdown " + markdown.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("compare: no regressions in 1 scenario"));
   const std::string text = ReadText(markdown);
@@ -68,32 +68,32 @@ TEST_F(CompareCommandTest, AnAccuracyRegressionExitsOneAndIsNamed) {
   std::ofstream(dir_ / "worse" / "report.json") << worse.dump(2);
 
   const fs::path markdown = dir_ / "comment.md";
-  Result result = Handloop("compare " + base.string() + " " + (dir_ / "worse").string() +
-                           " --markdown " + markdown.string());
+  Result result = RunHandloop("compare " + base.string() + " " + (dir_ / "worse").string() +
+                              " --markdown " + markdown.string());
   EXPECT_EQ(result.exit_code, 1) << result.output;
   EXPECT_THAT(result.output, HasSubstr("regression: wave: tip_error_mm_mean"));
   EXPECT_THAT(result.output, HasSubstr("regression: wave: pct_frames_tip_error_below_mm.30"));
   EXPECT_THAT(ReadText(markdown), HasSubstr("### Regressions"));
   // The other way round it is an improvement; looser tolerances accept the change.
-  EXPECT_EQ(Handloop("compare " + (dir_ / "worse").string() + " " + base.string()).exit_code, 0);
-  result = Handloop("compare " + base.string() + " " + (dir_ / "worse").string() +
-                    " --tolerance-mm 6 --tolerance-pct-points 11");
+  EXPECT_EQ(RunHandloop("compare " + (dir_ / "worse").string() + " " + base.string()).exit_code, 0);
+  result = RunHandloop("compare " + base.string() + " " + (dir_ / "worse").string() +
+                       " --tolerance-mm 6 --tolerance-pct-points 11");
   EXPECT_EQ(result.exit_code, 0) << result.output;
 }
 
 TEST_F(CompareCommandTest, BadInputExitsTwoAndWritesNothing) {
   const fs::path base = Run("base");
   const fs::path markdown = dir_ / "comment.md";
-  Result result = Handloop("compare " + base.string() + " " + (dir_ / "missing").string() +
-                           " --markdown " + markdown.string());
+  Result result = RunHandloop("compare " + base.string() + " " + (dir_ / "missing").string() +
+                              " --markdown " + markdown.string());
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("missing': no report.json"));
-  result = Handloop("compare " + base.string() + " " + (dir_ / "wave.yaml").string());
+  result = RunHandloop("compare " + base.string() + " " + (dir_ / "wave.yaml").string());
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("wave.yaml: not JSON"));
-  result = Handloop("compare " + base.string());
+  result = RunHandloop("compare " + base.string());
   EXPECT_EQ(result.exit_code, 2);
-  result = Handloop("compare " + base.string() + " " + base.string() + " --latency-alpha 2");
+  result = RunHandloop("compare " + base.string() + " " + base.string() + " --latency-alpha 2");
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_FALSE(fs::exists(markdown));
 }

@@ -20,7 +20,7 @@ using ::testing::HasSubstr;
 
 using testing::ReadText;
 using Result = testing::CliResult;
-const auto& Handloop = testing::RunHandloop;
+using testing::RunHandloop;
 
 class DatasetCommandTest : public ::testing::Test {
  protected:
@@ -38,7 +38,7 @@ class DatasetCommandTest : public ::testing::Test {
 
 TEST_F(DatasetCommandTest, WritesDepthLabelsAnnotationsAndPointClouds) {
   const fs::path out = dir_ / "set";
-  const Result result = Handloop(Dataset("--count 6 --pcd --out " + out.string()));
+  const Result result = RunHandloop(Dataset("--count 6 --pcd --out " + out.string()));
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("6 items, 6 made"));
   const cv::Mat depth = cv::imread((out / "depth" / "00000002.png").string(), cv::IMREAD_UNCHANGED);
@@ -67,21 +67,21 @@ TEST_F(DatasetCommandTest, WritesDepthLabelsAnnotationsAndPointClouds) {
   // The manifest lists the clouds with their checksums.
   EXPECT_THAT(ReadText(out / "manifest.jsonl"), HasSubstr("\"pcd\":{\"fnv1a64\""));
   // Running again finds everything made.
-  const Result again = Handloop(Dataset("--count 6 --pcd --out " + out.string()));
+  const Result again = RunHandloop(Dataset("--count 6 --pcd --out " + out.string()));
   EXPECT_EQ(again.exit_code, 0);
   EXPECT_THAT(again.output, HasSubstr("0 made, 6 already there"));
 }
 
 TEST_F(DatasetCommandTest, ShardsThenFinalizeEqualOneRun) {
   const fs::path whole = dir_ / "whole", parts = dir_ / "parts";
-  const Result one = Handloop(Dataset("--count 8 --out " + whole.string()));
+  const Result one = RunHandloop(Dataset("--count 8 --out " + whole.string()));
   ASSERT_EQ(one.exit_code, 0) << one.output;
-  ASSERT_EQ(Handloop(Dataset("--count 8 --shard 2/2 --out " + parts.string())).exit_code, 0);
-  Result early = Handloop("dataset --finalize --out " + parts.string());
+  ASSERT_EQ(RunHandloop(Dataset("--count 8 --shard 2/2 --out " + parts.string())).exit_code, 0);
+  Result early = RunHandloop("dataset --finalize --out " + parts.string());
   EXPECT_EQ(early.exit_code, 2);
   EXPECT_THAT(early.output, HasSubstr("4 of 8 items not made yet: 0 2 4 6"));
-  ASSERT_EQ(Handloop(Dataset("--count 8 --shard 1/2 --out " + parts.string())).exit_code, 0);
-  const Result done = Handloop("dataset --finalize --verify --out " + parts.string());
+  ASSERT_EQ(RunHandloop(Dataset("--count 8 --shard 1/2 --out " + parts.string())).exit_code, 0);
+  const Result done = RunHandloop("dataset --finalize --verify --out " + parts.string());
   ASSERT_EQ(done.exit_code, 0) << done.output;
   EXPECT_EQ(ReadText(parts / "manifest.jsonl"), ReadText(whole / "manifest.jsonl"));
   // The same checksum printed by both.
@@ -93,24 +93,24 @@ TEST_F(DatasetCommandTest, ShardsThenFinalizeEqualOneRun) {
 TEST_F(DatasetCommandTest, BadInputExitsTwoBeforeWritingAnything) {
   const fs::path out = dir_ / "out";
   std::ofstream(dir_ / "bad.yaml") << "seed: 1\nviews: 3\n";
-  Result result = Handloop("dataset --config " + (dir_ / "bad.yaml").string() +
-                           " --count 2 --out " + out.string());
+  Result result = RunHandloop("dataset --config " + (dir_ / "bad.yaml").string() +
+                              " --count 2 --out " + out.string());
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("bad.yaml:2"));
-  result = Handloop(Dataset("--out " + out.string()));
+  result = RunHandloop(Dataset("--out " + out.string()));
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("--count N is required"));
-  result = Handloop(Dataset("--count 2 --shard 3/2 --out " + out.string()));
+  result = RunHandloop(Dataset("--count 2 --shard 3/2 --out " + out.string()));
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("--shard 3/2"));
-  result = Handloop("dataset --config " + (dir_ / "none.yaml").string() + " --count 2 --out " +
-                    out.string());
+  result = RunHandloop("dataset --config " + (dir_ / "none.yaml").string() + " --count 2 --out " +
+                       out.string());
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("none.yaml': no such file"));
   EXPECT_FALSE(fs::exists(out));
   // Another config into an existing dataset directory.
-  ASSERT_EQ(Handloop(Dataset("--count 2 --out " + out.string())).exit_code, 0);
-  result = Handloop(Dataset("--count 3 --out " + out.string()));
+  ASSERT_EQ(RunHandloop(Dataset("--count 2 --out " + out.string())).exit_code, 0);
+  result = RunHandloop(Dataset("--count 3 --out " + out.string()));
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("another config or count"));
 }

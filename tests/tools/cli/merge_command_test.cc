@@ -16,7 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
-const auto& Handloop = testing::RunHandloop;
+using testing::RunHandloop;
 
 class MergeCommandTest : public ::testing::Test {
  protected:
@@ -35,7 +35,7 @@ class MergeCommandTest : public ::testing::Test {
     std::ofstream(shard / "frames.jsonl") << R"({"frame": 0})"
                                           << "\n";
     const testing::CliResult result =
-        Handloop("merge " + shard.string() + " --report " + (dir_ / "merged").string());
+        RunHandloop("merge " + shard.string() + " --report " + (dir_ / "merged").string());
     EXPECT_EQ(result.exit_code, 2) << result.output;
     EXPECT_FALSE(fs::exists(dir_ / "merged"));
     return result.output;
@@ -80,7 +80,7 @@ TEST_F(MergeCommandTest, OptionalMembersMayBeMissing) {
   std::ofstream(shard / "frames.jsonl") << R"({"frame": 0})"
                                         << "\n";
   const testing::CliResult result =
-      Handloop("merge " + shard.string() + " --report " + (dir_ / "merged").string());
+      RunHandloop("merge " + shard.string() + " --report " + (dir_ / "merged").string());
   EXPECT_EQ(result.exit_code, 0) << result.output;
   EXPECT_TRUE(fs::is_regular_file(dir_ / "merged" / "frames" / "a.jsonl"));
 }

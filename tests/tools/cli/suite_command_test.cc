@@ -24,7 +24,7 @@ using ::testing::HasSubstr;
 
 using testing::ReadText;
 using Result = testing::CliResult;
-const auto& Handloop = testing::RunHandloop;
+using testing::RunHandloop;
 
 json Report(const fs::path& dir) { return json::parse(ReadText(dir / "report.json")); }
 
@@ -103,7 +103,7 @@ TEST_F(SuiteCommandTest, ReportsEveryScenarioInNameOrderWithJUnit) {
   WriteThree();
   const fs::path out = dir_ / "out";
   const Result result =
-      Handloop(Suite() + out.string() + " --junit " + (out / "junit.xml").string());
+      RunHandloop(Suite() + out.string() + " --junit " + (out / "junit.xml").string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   const json report = Report(out);
   EXPECT_EQ(report["command"], "suite");
@@ -136,11 +136,12 @@ TEST_F(SuiteCommandTest, ReportsEveryScenarioInNameOrderWithJUnit) {
   EXPECT_THAT(junit, ::testing::Not(HasSubstr("<failure")));
 
   // A single file works as a suite; a second run needs --overwrite.
-  EXPECT_EQ(Handloop("suite " + (dir_ / "suite" / "b.yaml").string() + " --report " + out.string())
-                .exit_code,
-            2);
-  ASSERT_EQ(Handloop("suite " + (dir_ / "suite" / "b.yaml").string() + " --report " + out.string() +
-                     " --overwrite")
+  EXPECT_EQ(
+      RunHandloop("suite " + (dir_ / "suite" / "b.yaml").string() + " --report " + out.string())
+          .exit_code,
+      2);
+  ASSERT_EQ(RunHandloop("suite " + (dir_ / "suite" / "b.yaml").string() + " --report " +
+                        out.string() + " --overwrite")
                 .exit_code,
             0);
   EXPECT_EQ(Report(out)["scenarios"].size(), 1u);
@@ -150,10 +151,10 @@ TEST_F(SuiteCommandTest, ShardsMergeIntoTheUnshardedReportAndThreadsChangeNothin
   WriteThree();
   const fs::path whole = dir_ / "whole", two = dir_ / "two_threads";
   const fs::path shard1 = dir_ / "shard1", shard2 = dir_ / "shard2", merged = dir_ / "merged";
-  ASSERT_EQ(Handloop(Suite() + whole.string() + " --threads 1").exit_code, 0);
-  ASSERT_EQ(Handloop(Suite() + two.string() + " --threads 2").exit_code, 0);
-  ASSERT_EQ(Handloop(Suite() + shard1.string() + " --shard 1/2 --threads 2").exit_code, 0);
-  ASSERT_EQ(Handloop(Suite() + shard2.string() + " --shard 2/2").exit_code, 0);
+  ASSERT_EQ(RunHandloop(Suite() + whole.string() + " --threads 1").exit_code, 0);
+  ASSERT_EQ(RunHandloop(Suite() + two.string() + " --threads 2").exit_code, 0);
+  ASSERT_EQ(RunHandloop(Suite() + shard1.string() + " --shard 1/2 --threads 2").exit_code, 0);
+  ASSERT_EQ(RunHandloop(Suite() + shard2.string() + " --shard 2/2").exit_code, 0);
   ExpectSameDeterministicResults(Report(whole), Report(two));
 
   // Index i % 2 == K - 1 in name order: alpha and charlie, then bravo.
@@ -166,8 +167,8 @@ TEST_F(SuiteCommandTest, ShardsMergeIntoTheUnshardedReportAndThreadsChangeNothin
   EXPECT_EQ(second["scenarios"][0]["name"], "bravo");
 
   // Shards in any order on the command line.
-  const Result merge =
-      Handloop("merge " + shard2.string() + " " + shard1.string() + " --report " + merged.string());
+  const Result merge = RunHandloop("merge " + shard2.string() + " " + shard1.string() +
+                                   " --report " + merged.string());
   ASSERT_EQ(merge.exit_code, 0) << merge.output;
   const json joined = Report(merged);
   EXPECT_FALSE(joined.contains("shard"));
@@ -179,29 +180,29 @@ TEST_F(SuiteCommandTest, ShardsMergeIntoTheUnshardedReportAndThreadsChangeNothin
   }
 
   // Refused: a shard twice (overlap), a missing shard, another schema.
-  Result refused = Handloop("merge " + shard1.string() + " " + shard1.string() + " --report " +
-                            (dir_ / "m2").string());
+  Result refused = RunHandloop("merge " + shard1.string() + " " + shard1.string() + " --report " +
+                               (dir_ / "m2").string());
   EXPECT_EQ(refused.exit_code, 2) << refused.output;
   EXPECT_THAT(refused.output, HasSubstr("both shard 1/2"));
-  refused = Handloop("merge " + shard1.string() + " --report " + (dir_ / "m2").string());
+  refused = RunHandloop("merge " + shard1.string() + " --report " + (dir_ / "m2").string());
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_THAT(refused.output, HasSubstr("missing shards: 2/2"));
-  refused = Handloop("merge " + whole.string() + " " + two.string() + " --report " +
-                     (dir_ / "m2").string());
+  refused = RunHandloop("merge " + whole.string() + " " + two.string() + " --report " +
+                        (dir_ / "m2").string());
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_THAT(refused.output, HasSubstr("scenario 'alpha' is in both"));
   json other = Report(shard2);
   other["schema_version"] = 99;
   std::ofstream(shard2 / "report.json") << other.dump(2);
-  refused = Handloop("merge " + shard1.string() + " " + shard2.string() + " --report " +
-                     (dir_ / "m2").string());
+  refused = RunHandloop("merge " + shard1.string() + " " + shard2.string() + " --report " +
+                        (dir_ / "m2").string());
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_THAT(refused.output, HasSubstr("schema_version 99"));
   other["schema_version"] = 1;
   other["build"]["git_commit"] = "someone_else";
   std::ofstream(shard2 / "report.json") << other.dump(2);
-  refused = Handloop("merge " + shard1.string() + " " + shard2.string() + " --report " +
-                     (dir_ / "m2").string());
+  refused = RunHandloop("merge " + shard1.string() + " " + shard2.string() + " --report " +
+                        (dir_ / "m2").string());
   EXPECT_EQ(refused.exit_code, 2);
   EXPECT_THAT(refused.output, HasSubstr("build"));
   ExpectNoReport(dir_ / "m2");
@@ -213,7 +214,7 @@ TEST_F(SuiteCommandTest, AnUnexpectedVerdictExitsOneAndIsAJUnitFailure) {
   Write("c.yaml", "charlie", 3, 0, "  - {metric: tip_error_mm_mean, max: 0.001}\n",
         "expect: fail\n");
   const fs::path out = dir_ / "out", junit = dir_ / "elsewhere" / "junit.xml";
-  const Result result = Handloop(Suite() + out.string() + " --junit " + junit.string());
+  const Result result = RunHandloop(Suite() + out.string() + " --junit " + junit.string());
   EXPECT_EQ(result.exit_code, 1) << result.output;
   EXPECT_THAT(result.output, HasSubstr("NOT as expected: bravo"));
   const json report = Report(out);
@@ -229,7 +230,7 @@ TEST_F(SuiteCommandTest, ABadScenarioRefusesTheWholeSuite) {
   Write("a.yaml", "alpha", 1, 0);
   Write("b.yaml", "bravo", 2, 0, "  - {metric: tip_error, max: 1}\n");
   const fs::path out = dir_ / "out";
-  Result result = Handloop(Suite() + out.string() + " --junit " + (dir_ / "j.xml").string());
+  Result result = RunHandloop(Suite() + out.string() + " --junit " + (dir_ / "j.xml").string());
   EXPECT_EQ(result.exit_code, 2) << result.output;
   EXPECT_THAT(result.output, HasSubstr("b.yaml:9: criteria metric 'tip_error'"));
   EXPECT_THAT(result.output, ::testing::Not(HasSubstr("alpha")));  // nothing ran
@@ -237,19 +238,20 @@ TEST_F(SuiteCommandTest, ABadScenarioRefusesTheWholeSuite) {
   EXPECT_FALSE(fs::exists(dir_ / "j.xml"));
 
   Write("b.yaml", "alpha", 2, 0);  // the same name twice
-  result = Handloop(Suite() + out.string());
+  result = RunHandloop(Suite() + out.string());
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("name 'alpha' is also the name in"));
   Write("b.yaml", "bravo", 2, 0, "  - {metric: tip_error_mm_mean, max: 1}\n", "fps: -1\n");
-  result = Handloop(Suite() + out.string());
+  result = RunHandloop(Suite() + out.string());
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("b.yaml:10: fps"));
   Write("b.yaml", "bravo", 2, 0);
-  EXPECT_EQ(Handloop(Suite() + out.string() + " --shard 3/2").exit_code, 2);
-  EXPECT_EQ(Handloop(Suite() + out.string() + " --shard x").exit_code, 2);
+  EXPECT_EQ(RunHandloop(Suite() + out.string() + " --shard 3/2").exit_code, 2);
+  EXPECT_EQ(RunHandloop(Suite() + out.string() + " --shard x").exit_code, 2);
   EXPECT_EQ(
-      Handloop("suite " + (dir_ / "missing").string() + " --report " + out.string()).exit_code, 2);
-  EXPECT_EQ(Handloop(Suite() + out.string() + " --tracker particles=0").exit_code, 2);
+      RunHandloop("suite " + (dir_ / "missing").string() + " --report " + out.string()).exit_code,
+      2);
+  EXPECT_EQ(RunHandloop(Suite() + out.string() + " --tracker particles=0").exit_code, 2);
   ExpectNoReport(out);
 }
 
@@ -258,13 +260,13 @@ TEST_F(SuiteCommandTest, TheBaselineIsRewrittenOnlyOnPurposeAndComparedOtherwise
   const fs::path baseline = dir_ / "baselines" / "report.json";
   const std::string with_baseline = " --baseline " + baseline.string();
   Result result =
-      Handloop(Suite() + (dir_ / "first").string() + with_baseline + " --update-baseline");
+      RunHandloop(Suite() + (dir_ / "first").string() + with_baseline + " --update-baseline");
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("rewritten from this run"));
   EXPECT_EQ(ReadText(baseline), ReadText(dir_ / "first" / "report.json"));
 
   // The same tracker again: nothing regresses, and the markdown says so.
-  result = Handloop(Suite() + (dir_ / "second").string() + with_baseline);
+  result = RunHandloop(Suite() + (dir_ / "second").string() + with_baseline);
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(ReadText(dir_ / "second" / "compare.md"),
               HasSubstr("## handloop compare: no regressions in 3 scenarios"));
@@ -274,20 +276,20 @@ TEST_F(SuiteCommandTest, TheBaselineIsRewrittenOnlyOnPurposeAndComparedOtherwise
   json& alpha = better["scenarios"][0]["metrics"]["tip_error_mm_mean"];
   alpha = alpha.get<double>() - 5.0;
   std::ofstream(baseline) << better.dump(2);
-  result = Handloop(Suite() + (dir_ / "third").string() + with_baseline);
+  result = RunHandloop(Suite() + (dir_ / "third").string() + with_baseline);
   EXPECT_EQ(result.exit_code, 1) << result.output;
   EXPECT_THAT(result.output, HasSubstr("regression: alpha: tip_error_mm_mean"));
   EXPECT_THAT(ReadText(dir_ / "third" / "compare.md"), HasSubstr("**regressed**"));
 
   // Refused before anything runs.
-  result = Handloop(Suite() + (dir_ / "fourth").string() + " --update-baseline");
+  result = RunHandloop(Suite() + (dir_ / "fourth").string() + " --update-baseline");
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("--update-baseline needs --baseline"));
-  result = Handloop(Suite() + (dir_ / "fourth").string() + with_baseline + " --shard 1/2");
+  result = RunHandloop(Suite() + (dir_ / "fourth").string() + with_baseline + " --shard 1/2");
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("merge the shards"));
-  result = Handloop(Suite() + (dir_ / "fourth").string() + " --baseline " +
-                    (dir_ / "suite" / "a.yaml").string());
+  result = RunHandloop(Suite() + (dir_ / "fourth").string() + " --baseline " +
+                       (dir_ / "suite" / "a.yaml").string());
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("a.yaml: not JSON"));
   ExpectNoReport(dir_ / "fourth");

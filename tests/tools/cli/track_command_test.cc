@@ -21,7 +21,7 @@ using ::testing::HasSubstr;
 
 using testing::ReadText;
 using Result = testing::CliResult;
-const auto& Handloop = testing::RunHandloop;
+using testing::RunHandloop;
 
 json Metrics(const fs::path& report) {
   return json::parse(ReadText(report / "report.json"))["scenarios"][0]["metrics"];
@@ -51,8 +51,8 @@ class TrackCommandTest : public ::testing::Test {
   }
   fs::path Render() {
     const fs::path out = dir_ / "recording";
-    const Result result =
-        Handloop("render --scenario " + (dir_ / "wave.yaml").string() + " --out " + out.string());
+    const Result result = RunHandloop("render --scenario " + (dir_ / "wave.yaml").string() +
+                                      " --out " + out.string());
     EXPECT_EQ(result.exit_code, 0) << result.output;
     return out;
   }
@@ -69,13 +69,13 @@ TEST_F(TrackCommandTest, ARenderedScenarioTrackedFromDiskEqualsTheClosedLoop) {
   const fs::path recording = Render();
   const fs::path tracked = dir_ / "tracked", closed = dir_ / "closed";
   const Result track =
-      Handloop("track --input " + recording.string() + " --annotations " +
-               (recording / "frames.jsonl").string() + " --report " + tracked.string());
+      RunHandloop("track --input " + recording.string() + " --annotations " +
+                  (recording / "frames.jsonl").string() + " --report " + tracked.string());
   ASSERT_EQ(track.exit_code, 0) << track.output;
   EXPECT_THAT(track.output, HasSubstr("handloop layout, 15 frames at 60 fps"));
-  ASSERT_EQ(
-      Handloop("run " + (dir_ / "wave.yaml").string() + " --report " + closed.string()).exit_code,
-      0);
+  ASSERT_EQ(RunHandloop("run " + (dir_ / "wave.yaml").string() + " --report " + closed.string())
+                .exit_code,
+            0);
   const json a = Metrics(tracked), b = Metrics(closed);
   // The same depth, intrinsics and timestamps: the same poses, bit for bit.
   EXPECT_EQ(a["output_hash"], b["output_hash"]);
@@ -96,9 +96,9 @@ TEST_F(TrackCommandTest, ARenderedScenarioTrackedFromDiskEqualsTheClosedLoop) {
 
   // Without annotations: tracked, nothing scored, snapshots all the same.
   const fs::path unscored = dir_ / "unscored";
-  ASSERT_EQ(
-      Handloop("track --input " + recording.string() + " --report " + unscored.string()).exit_code,
-      0);
+  ASSERT_EQ(RunHandloop("track --input " + recording.string() + " --report " + unscored.string())
+                .exit_code,
+            0);
   EXPECT_EQ(Metrics(unscored)["output_hash"], b["output_hash"]);
   EXPECT_EQ(Metrics(unscored)["frames_scored"], 0);
   EXPECT_TRUE(Metrics(unscored)["tip_error_mm_mean"].is_null());
@@ -129,8 +129,8 @@ TEST_F(TrackCommandTest, Dexter1LayoutWithPos3dFingertipsIsScoredOnItsAnnotatedF
   pos3d.close();
   const fs::path tracked = dir_ / "tracked", closed = dir_ / "closed";
   const Result result =
-      Handloop("track --input " + dexter.string() + " --fps 60 --annotations " +
-               (dir_ / "dexter" / "Pos3D.txt").string() + " --report " + tracked.string());
+      RunHandloop("track --input " + dexter.string() + " --fps 60 --annotations " +
+                  (dir_ / "dexter" / "Pos3D.txt").string() + " --report " + tracked.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("dexter1 layout, 15 frames"));
   EXPECT_THAT(result.output, HasSubstr("12 frames scored (dexter1_pos3d)"));
@@ -141,9 +141,9 @@ TEST_F(TrackCommandTest, Dexter1LayoutWithPos3dFingertipsIsScoredOnItsAnnotatedF
 
   // Per frame the same fingertip error as the closed loop (the same depth in the same
   // order, printed positions to 6 significant digits).
-  ASSERT_EQ(
-      Handloop("run " + (dir_ / "wave.yaml").string() + " --report " + closed.string()).exit_code,
-      0);
+  ASSERT_EQ(RunHandloop("run " + (dir_ / "wave.yaml").string() + " --report " + closed.string())
+                .exit_code,
+            0);
   const std::vector<json> ours = Lines(tracked / "frames.jsonl");
   const std::vector<json> loop = Lines(closed / "frames.jsonl");
   ASSERT_EQ(ours.size(), loop.size());
@@ -163,7 +163,7 @@ TEST_F(TrackCommandTest, BadRecordingsExitTwoAndWriteNothing) {
   const fs::path recording = Render();
   const fs::path report = dir_ / "report";
   const auto track = [&](const std::string& arguments) {
-    return Handloop("track " + arguments + " --report " + report.string());
+    return RunHandloop("track " + arguments + " --report " + report.string());
   };
   Result result = track("--input " + (dir_ / "none").string());
   EXPECT_EQ(result.exit_code, 2);
@@ -210,8 +210,8 @@ TEST_F(TrackCommandTest, BadRecordingsExitTwoAndWriteNothing) {
   ExpectNoReport(report);
 
   // render --scenario takes its hand, camera and sensor from the scenario.
-  result = Handloop("render --scenario " + (dir_ / "wave.yaml").string() + " --pose fist --out " +
-                    (dir_ / "r2").string());
+  result = RunHandloop("render --scenario " + (dir_ / "wave.yaml").string() +
+                       " --pose fist --out " + (dir_ / "r2").string());
   EXPECT_EQ(result.exit_code, 2);
   EXPECT_THAT(result.output, HasSubstr("--pose with --scenario"));
   EXPECT_FALSE(fs::exists(dir_ / "r2"));
