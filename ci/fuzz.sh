@@ -49,10 +49,12 @@ run_target() {
     scenario_fuzzer | sensor_profile_fuzzer | report_comparison_fuzzer) bound=(-runs=25000) ;;
     merge_fuzzer) bound=(-runs=15000) ;;
     rig_mapping_fuzzer) bound=(-runs=8000) ;;
-    mesh_fuzzer) bound=(-runs=1000) ;;
+    mesh_fuzzer) bound=(-runs=4000) ;;
     *) bound=(-runs=10000) ;;
   esac
   [ -n "$seconds" ] && bound=(-max_total_time="$seconds")
+  # Mutations of the 8 kB cut-down meshes, not of the 346 kB hand (10 times slower).
+  [ "$target" = mesh_fuzzer ] && bound+=(-max_len=16384)
   mkdir -p "$work/corpus/$target" "$work/seeds/$target"
   # -timeout: seconds one input may take (the mesh target reads a 350 kB glTF under ASan
   # on a loaded machine); -rss_limit_mb also caps single allocations (malloc_limit_mb).
@@ -63,6 +65,7 @@ run_target() {
 }
 
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$PWD/ci/ubsan.supp"
+export LSAN_OPTIONS="suppressions=$PWD/ci/lsan.supp"
 for target in "${targets[@]}"; do
   while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
   (set +e; run_target "$target") &

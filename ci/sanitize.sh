@@ -8,6 +8,7 @@ cd "$(dirname "$0")/.."
 bash ci/sanitize_build.sh
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$PWD/ci/ubsan.supp"
+export LSAN_OPTIONS="suppressions=$PWD/ci/lsan.supp"
 # Unit tests only: the scenario tests (label scenario) are far too slow under ASan
 # and are not even registered in a sanitizer build.
 ctest --test-dir build-sanitize -L unit --output-on-failure --parallel "$(nproc)"

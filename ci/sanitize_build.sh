@@ -10,7 +10,7 @@ bash ci/setup.sh
 # their stack traces without the full debug info that makes linking minutes slower.
 cmake -S . -B build-sanitize -G Ninja -DCMAKE_CXX_COMPILER=clang++ \
   -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
-  -DHANDLOOP_FUZZ=ON -DHANDLOOP_BUILD_BENCHMARKS=OFF >/dev/null
+  -DHANDLOOP_FUZZ=ON -DHANDLOOP_BUILD_BENCHMARKS=OFF -DCMAKE_UNITY_BUILD=ON >/dev/null
 targets=()
 for target in "$@"; do targets+=(--target "$target"); done
 cmake --build build-sanitize --parallel "$(nproc)" "${targets[@]}"

@@ -6,6 +6,7 @@ Usage: make_seeds.py SOURCE_DIR OUT_DIR. OUT_DIR/TARGET/ gets the seeds of each 
 baseline report are taken as they are, and the rest (depth PNGs, a small forest,
 frames) is generated here. Deterministic: the same checkout gives the same seeds.
 """
+import base64
 import json
 import os
 import re
@@ -80,6 +81,122 @@ def forest(trees, depth):
     return bytes(out + struct.pack("<Q", checksum))
 
 
+# A cut-down copy of meshes/hand_right.glb for mesh_fuzzer: the same nodes, skin, joint
+# names and inverse bind matrices, but one triangle per skinned bone instead of 10 000.
+# The whole mesh (346 kB) runs about 35 inputs a second; mutations of the small one reach
+# the same importer and mapping code about ten times faster.
+GLTF_COMPONENT_BYTES = {5120: 1, 5121: 1, 5122: 2, 5123: 2, 5125: 4, 5126: 4}
+GLTF_TYPE_COUNT = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT4": 16}
+
+
+def glb_parts(data):
+    """The JSON and BIN chunks of a GLB file."""
+    json_length = struct.unpack_from("<I", data, 12)[0]
+    bin_start = 20 + json_length
+    bin_length = struct.unpack_from("<I", data, bin_start)[0]
+    return json.loads(data[20:bin_start]), data[bin_start + 8:bin_start + 8 + bin_length]
+
+
+def accessor_elements(gltf, binary, index):
+    """The elements of a tightly packed accessor, one bytes object each."""
+    accessor = gltf["accessors"][index]
+    view = gltf["bufferViews"][accessor["bufferView"]]
+    assert "byteStride" not in view, "interleaved vertex data is not handled"
+    size = GLTF_COMPONENT_BYTES[accessor["componentType"]] * GLTF_TYPE_COUNT[accessor["type"]]
+    start = view.get("byteOffset", 0) + accessor.get("byteOffset", 0)
+    return [binary[start + i * size:start + (i + 1) * size] for i in range(accessor["count"])]
+
+
+def one_triangle_per_bone(gltf, binary, primitive):
+    """Original triangles (vertex index triples), the first whose first corner is
+    dominated by each bone, so every skinned bone still moves a vertex."""
+    indices = [int.from_bytes(e, "little")
+               for e in accessor_elements(gltf, binary, primitive["indices"])]
+    joints_index = primitive["attributes"]["JOINTS_0"]
+    joint_format = "<4" + {5121: "B", 5123: "H"}[gltf["accessors"][joints_index]["componentType"]]
+    joints = [struct.unpack(joint_format, e)
+              for e in accessor_elements(gltf, binary, joints_index)]
+    # WEIGHTS_0 as floats, as our exporter (assimp) writes them.
+    weights = [struct.unpack("<4f", e)
+               for e in accessor_elements(gltf, binary, primitive["attributes"]["WEIGHTS_0"])]
+    chosen = {}
+    for t in range(0, len(indices) - 2, 3):
+        corner = indices[t]
+        bone = joints[corner][max(range(4), key=lambda slot: weights[corner][slot])]
+        chosen.setdefault(bone, indices[t:t + 3])
+    return [chosen[bone] for bone in sorted(chosen)]
+
+
+def small_rig(glb):
+    """(gltf JSON, BIN) of the cut-down mesh; the buffer has no uri yet."""
+    gltf, binary = glb_parts(glb)
+    primitive = gltf["meshes"][0]["primitives"][0]
+    triangles = one_triangle_per_bone(gltf, binary, primitive)
+    kept = sorted({v for triangle in triangles for v in triangle})  # old vertex ids
+    new_id = {old: new for new, old in enumerate(kept)}
+
+    out = bytearray()
+    views, accessors = [], []
+
+    def add(data, accessor, target=None):
+        while len(out) % 4:
+            out.append(0)
+        view = {"buffer": 0, "byteOffset": len(out), "byteLength": len(data)}
+        if target:
+            view["target"] = target
+        views.append(view)
+        out.extend(data)
+        accessor = dict(accessor, bufferView=len(views) - 1, byteOffset=0)
+        accessors.append(accessor)
+        return len(accessors) - 1
+
+    attributes = {}
+    for name, index in primitive["attributes"].items():
+        old = gltf["accessors"][index]
+        elements = accessor_elements(gltf, binary, index)
+        accessor = {k: old[k] for k in ("componentType", "type", "normalized") if k in old}
+        accessor["count"] = len(kept)
+        if name == "POSITION":  # min and max are required, and must be tight
+            points = [struct.unpack("<3f", elements[v]) for v in kept]
+            accessor["min"] = [min(p[axis] for p in points) for axis in range(3)]
+            accessor["max"] = [max(p[axis] for p in points) for axis in range(3)]
+        attributes[name] = add(b"".join(elements[v] for v in kept), accessor, 34962)
+    flat = [new_id[v] for triangle in triangles for v in triangle]
+    indices = add(struct.pack("<%dH" % len(flat), *flat),
+                  {"componentType": 5123, "type": "SCALAR", "count": len(flat),
+                   "min": [min(flat)], "max": [max(flat)]}, 34963)
+    skin = gltf["skins"][0]
+    old = gltf["accessors"][skin["inverseBindMatrices"]]
+    skin["inverseBindMatrices"] = add(
+        b"".join(accessor_elements(gltf, binary, skin["inverseBindMatrices"])),
+        {k: old[k] for k in ("componentType", "type", "count")})
+
+    primitive["attributes"], primitive["indices"] = attributes, indices
+    gltf["meshes"][0]["primitives"] = [primitive]
+    gltf["bufferViews"], gltf["accessors"] = views, accessors
+    gltf["buffers"] = [{"byteLength": len(out)}]
+    return gltf, bytes(out)
+
+
+def glb(gltf, binary):
+    """A GLB file: header, JSON chunk (space padded), BIN chunk (zero padded)."""
+    def chunk(kind, body, pad):
+        body += pad * (-len(body) % 4)
+        return struct.pack("<I", len(body)) + kind + body
+
+    body = (chunk(b"JSON", json.dumps(gltf, separators=(",", ":")).encode(), b" ") +
+            chunk(b"BIN\0", binary, b"\0"))
+    return b"glTF" + struct.pack("<II", 2, 12 + len(body)) + body
+
+
+def gltf_text(gltf, binary):
+    """The same asset as one .gltf JSON file, the buffer inline as a base64 data: URI."""
+    gltf = json.loads(json.dumps(gltf))  # a copy
+    gltf["buffers"][0]["uri"] = ("data:application/octet-stream;base64," +
+                                 base64.b64encode(binary).decode())
+    return json.dumps(gltf, separators=(",", ":"))
+
+
 def small_report(baseline, scenarios):
     """The committed baseline cut to its first scenarios."""
     report = json.loads(baseline)
@@ -124,8 +241,12 @@ def main():
               read(source_dir, os.path.join("fuzz/seeds/rig_mapping", name)))
 
     # The first byte picks the extension (fuzz/mesh_fuzzer.cc): 0 = .glb.
-    write(out_dir, "mesh_fuzzer", "hand_right.glb",
-          b"\x00" + read(source_dir, "meshes/hand_right.glb"))
+    hand = read(source_dir, "meshes/hand_right.glb")
+    write(out_dir, "mesh_fuzzer", "hand_right.glb", b"\x00" + hand)
+    gltf, binary = small_rig(hand)
+    write(out_dir, "mesh_fuzzer", "small_hand_right.glb", b"\x00" + glb(gltf, binary))
+    write(out_dir, "mesh_fuzzer", "small_hand_right.gltf",  # 1 = .gltf
+          b"\x01" + gltf_text(gltf, binary).encode())
 
     write(out_dir, "depth_png_fuzzer", "hand_320x240_16bit.png", png(320, 240, 16, 0, hand_depth))
     write(out_dir, "depth_png_fuzzer", "empty_320x240_16bit.png", png(320, 240, 16, 0, lambda x, y: 0))

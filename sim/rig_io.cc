@@ -16,6 +16,7 @@
 
 #include "sim/input_error.h"
 #include "sim/internal/glb_bytes.h"
+#include "sim/internal/gltf_bounds.h"
 #include "sim/internal/joint_names.h"
 
 namespace handloop::sim {
@@ -272,6 +273,7 @@ HandRig LoadHandRig(const std::string& path, const RigLoadOptions& options, RigL
   const JointMapFile map =
       options.joint_map_file.empty() ? JointMapFile{} : ReadJointMapFile(options.joint_map_file);
 
+  internal::CheckGltfBounds(path, where);  // before assimp, which trusts some of them
   Assimp::Importer importer;
   const aiScene* scene =
       importer.ReadFile(path, aiProcess_Triangulate | aiProcess_ValidateDataStructure);

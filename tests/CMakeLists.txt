@@ -11,9 +11,11 @@ set_tests_properties(test_forest PROPERTIES FIXTURES_SETUP test_forest LABELS un
 # test, or in a sanitizer build `shards` CTest tests of one process each (GoogleTest's
 # own sharding: every test runs exactly once). Under ASan a process start and the
 # meshes and rigs the tests share through function-local statics cost seconds, paid
-# once a shard instead of once a test. NEEDS_FOREST: the test_forest fixture.
+# once a shard instead of once a test. NEEDS_FOREST: the test_forest fixture. COST:
+# a shard's relative run time under the sanitizers, so ctest starts the longest first
+# and the two cores finish together.
 function(handloop_add_unit_tests target shards)
-  cmake_parse_arguments(PARSE_ARGV 2 arg "NEEDS_FOREST" "" "")
+  cmake_parse_arguments(PARSE_ARGV 2 arg "NEEDS_FOREST" "COST" "")
   set(properties LABELS unit)
   set(environment "")
   if(arg_NEEDS_FOREST)
@@ -31,7 +33,7 @@ function(handloop_add_unit_tests target shards)
   foreach(index RANGE ${last})
     set(name ${target}.shard_${index}_of_${shards})
     add_test(NAME ${name} COMMAND ${target})
-    set_tests_properties(${name} PROPERTIES ${properties} TIMEOUT 1200
+    set_tests_properties(${name} PROPERTIES ${properties} TIMEOUT 1200 COST "${arg_COST}"
       ENVIRONMENT "GTEST_TOTAL_SHARDS=${shards};GTEST_SHARD_INDEX=${index};${environment}")
   endforeach()
 endfunction()
@@ -47,7 +49,7 @@ target_link_libraries(sim_test PRIVATE handloop_sim GTest::gtest_main GTest::gmo
 target_compile_definitions(sim_test PRIVATE
   HANDLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   HANDLOOP_CLI="$<TARGET_FILE:handloop>")
-handloop_add_unit_tests(sim_test 4)
+handloop_add_unit_tests(sim_test 4 COST 70)
 
 # The tracker's tests may link sim/ to render test frames; the tracker itself may not.
 file(GLOB tracker_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tracker/*_test.cc
@@ -57,7 +59,7 @@ if(tracker_test_sources)
   target_include_directories(tracker_test PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(tracker_test PRIVATE handloop_tracker handloop_sim GTest::gtest_main
     GTest::gmock opencv_imgproc)
-  handloop_add_unit_tests(tracker_test 3)
+  handloop_add_unit_tests(tracker_test 5 COST 90)
 endif()
 
 # The real tracker behind the harness (tools/adapter), run in the closed loop.
@@ -65,7 +67,7 @@ file(GLOB tools_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools
 add_executable(tools_test ${tools_test_sources})
 target_include_directories(tools_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(tools_test PRIVATE handloop_tracker_adapter GTest::gtest_main GTest::gmock)
-handloop_add_unit_tests(tools_test 1 NEEDS_FOREST)
+handloop_add_unit_tests(tools_test 1 NEEDS_FOREST COST 20)
 
 # Tests that run the handloop program itself.
 add_executable(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli_test.cc
@@ -86,7 +88,7 @@ target_link_libraries(cli_test PRIVATE handloop_sim GTest::gtest_main GTest::gmo
 target_compile_definitions(cli_test PRIVATE HANDLOOP_CLI="$<TARGET_FILE:handloop>"
   HANDLOOP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test handloop)
-handloop_add_unit_tests(cli_test 3 NEEDS_FOREST)
+handloop_add_unit_tests(cli_test 3 NEEDS_FOREST COST 80)
 
 # The scenario library: one CTest test per scenarios/*.yaml (label `scenario`), each
 # `handloop run FILE --report BUILD/scenario_reports/NAME`; it fails when the verdict

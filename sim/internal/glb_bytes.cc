@@ -21,25 +21,36 @@ std::uint32_t ReadU32(const std::string& bytes, size_t offset) {
 
 }  // namespace
 
+std::optional<GlbLayout> FindGlbChunks(const std::string& bytes) {
+  if (bytes.size() < kHeaderBytes + kChunkHeaderBytes || bytes.compare(0, 4, "glTF") != 0) {
+    return std::nullopt;
+  }
+  GlbLayout layout;
+  layout.json_length = ReadU32(bytes, kHeaderBytes);
+  layout.json_start = kHeaderBytes + kChunkHeaderBytes;
+  if (ReadU32(bytes, kHeaderBytes + 4) != kChunkJson ||
+      layout.json_start + layout.json_length > bytes.size()) {
+    return std::nullopt;
+  }
+  const size_t bin_header = layout.json_start + layout.json_length;
+  if (bin_header + kChunkHeaderBytes <= bytes.size() &&
+      ReadU32(bytes, bin_header + 4) == kChunkBin) {
+    layout.has_bin = true;
+    layout.bin_length = ReadU32(bytes, bin_header);
+    layout.bin_start = bin_header + kChunkHeaderBytes;
+    if (layout.bin_start + layout.bin_length > bytes.size()) return std::nullopt;
+  }
+  return layout;
+}
+
 size_t ZeroUnreferencedGlbBytes(std::string* glb) {
   std::string& bytes = *glb;
-  if (bytes.size() < kHeaderBytes + 2 * kChunkHeaderBytes || bytes.compare(0, 4, "glTF") != 0) {
-    return 0;
-  }
-  const size_t json_length = ReadU32(bytes, kHeaderBytes);
-  const size_t json_start = kHeaderBytes + kChunkHeaderBytes;
-  if (ReadU32(bytes, kHeaderBytes + 4) != kChunkJson ||
-      json_start + json_length + kChunkHeaderBytes > bytes.size()) {
-    return 0;
-  }
-  const size_t bin_header = json_start + json_length;
-  const size_t bin_length = ReadU32(bytes, bin_header);
-  const size_t bin_start = bin_header + kChunkHeaderBytes;
-  if (ReadU32(bytes, bin_header + 4) != kChunkBin || bin_start + bin_length > bytes.size())
-    return 0;
-
-  const nlohmann::json json =
-      nlohmann::json::parse(bytes.begin() + json_start, bytes.begin() + bin_header, nullptr, false);
+  const std::optional<GlbLayout> layout = FindGlbChunks(bytes);
+  if (!layout || !layout->has_bin) return 0;
+  const size_t bin_start = layout->bin_start, bin_length = layout->bin_length;
+  const auto json_begin = bytes.begin() + static_cast<std::ptrdiff_t>(layout->json_start);
+  const nlohmann::json json = nlohmann::json::parse(
+      json_begin, json_begin + static_cast<std::ptrdiff_t>(layout->json_length), nullptr, false);
   if (json.is_discarded() || !json.contains("bufferViews")) return 0;
   std::vector<bool> referenced(bin_length, false);
   try {

@@ -196,7 +196,8 @@ TEST(RigIo, BadFilesAreRefusedWithTheirName) {
   std::ifstream in(dir + "/hand.glb", std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::ofstream(dir + "/truncated.glb", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
-  EXPECT_THAT(LoadError(dir + "/truncated.glb"), HasSubstr("truncated.glb': cannot read"));
+  EXPECT_THAT(LoadError(dir + "/truncated.glb"),
+              HasSubstr("truncated.glb': not a well-formed GLB"));
   std::string corrupt = bytes;
   for (size_t i = 20; i < 200 && i < corrupt.size(); ++i) corrupt[i] = '#';
   std::ofstream(dir + "/corrupt.glb", std::ios::binary) << corrupt;

@@ -66,7 +66,7 @@ void DatasetChecksumsBench(benchmark::State& state) {
       static_cast<double>(bytes), benchmark::Counter::kIsRate, benchmark::Counter::kIs1024);
 }
 
-const bool kRegistered = [] {
+const bool kDatasetBenchmarksRegistered = [] {
   benchmark::RegisterBenchmark("BM_DatasetItem", DatasetItemBench, false)
       ->Unit(benchmark::kMicrosecond);
   benchmark::RegisterBenchmark("BM_DatasetItemPng", DatasetItemBench, true)

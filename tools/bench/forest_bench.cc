@@ -99,7 +99,7 @@ void ForestInfer(benchmark::State& state, bool per_pixel) {
   state.counters["pixels"] = static_cast<double>(pixels.size());
 }
 
-const bool kRegistered = [] {
+const bool kForestBenchmarksRegistered = [] {
   benchmark::RegisterBenchmark("BM_ForestInfer/320x240", ForestInfer, false)
       ->Unit(benchmark::kMillisecond);
   benchmark::RegisterBenchmark("BM_ForestLabel/320x240", ForestInfer, true)

@@ -148,7 +148,7 @@ void BM_RenderSphereNoRefit(benchmark::State& state) {
 
 // Real time: with render threads > 1 the calling thread's CPU time undercounts.
 // Names are spelled out (a macro argument would be reformatted with spaces).
-const bool kRegistered = [] {
+const bool kRenderBenchmarksRegistered = [] {
   for (const auto& [width, height] : {std::pair{320, 240}, std::pair{640, 480}}) {
     const std::string size = std::to_string(width) + "x" + std::to_string(height);
     for (const int threads : {1, 2}) {

@@ -51,7 +51,7 @@ void BM_SkinDefaultHand(benchmark::State& state) {
 }
 BENCHMARK(BM_SkinDefaultHand)->Unit(benchmark::kMicrosecond);
 
-const bool kRegistered = [] {
+const bool kRenderCleanBenchmarksRegistered = [] {
   for (const auto& [width, height] : {std::pair{320, 240}, std::pair{640, 480}}) {
     const std::string size = std::to_string(width) + "x" + std::to_string(height);
     for (const int threads : {1, 2}) {

@@ -65,7 +65,7 @@ void RenderSenz3D(benchmark::State& state, int width, int height, int threads, V
   }
 }
 
-const bool kRegistered = [] {
+const bool kSensorBenchmarksRegistered = [] {
   const std::string base = "BM_RenderSenz3D/320x240";
   const std::vector<std::pair<std::string, Variant>> variants = {
       {"", Variant::kFull},

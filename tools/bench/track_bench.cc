@@ -108,7 +108,7 @@ void Track(benchmark::State& state, int particles, bool anatomical, int min_quad
   state.counters["lost"] = static_cast<double>(lost) / static_cast<double>(tracked);
 }
 
-const bool kRegistered = [] {
+const bool kTrackBenchmarksRegistered = [] {
   const auto add = [](const char* name, int particles, bool anatomical, int min_quad_size,
                       bool late_fusion = false, bool every_pixel_votes = false) {
     benchmark::RegisterBenchmark(name, Track, particles, anatomical, min_quad_size, late_fusion,

@@ -96,7 +96,7 @@ void SimilaritySetImage(benchmark::State& state) {
   state.counters["gaussians"] = static_cast<double>(image.size());
 }
 
-const bool kRegistered = [] {
+const bool kTrackerBenchmarksRegistered = [] {
   const tracker::EnergySettings paper = tracker::PaperEnergy();
   const tracker::EnergySettings anatomical = tracker::AnatomicalEnergy();
   benchmark::RegisterBenchmark("BM_EnergyGradient", EnergyEvaluation, true, paper)

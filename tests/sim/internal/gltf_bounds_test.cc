@@ -1,0 +1,132 @@
+#include "sim/internal/gltf_bounds.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "sim/rig_io.h"
+#include "tests/sim/test_hands.h"
+#include "tests/sim/test_helpers.h"
+
+namespace handloop::sim::internal {
+namespace {
+
+using nlohmann::json;
+using ::testing::HasSubstr;
+using testing::InputErrorMessage;
+
+void AppendU32(std::uint32_t value, std::string* bytes) {
+  char raw[4];
+  std::memcpy(raw, &value, 4);
+  bytes->append(raw, 4);
+}
+
+// A GLB of `gltf` and `bin` (both padded to 4 bytes as the format wants).
+std::string Glb(const json& gltf, std::string bin) {
+  std::string text = gltf.dump();
+  while (text.size() % 4 != 0) text += ' ';
+  while (bin.size() % 4 != 0) bin += '\0';
+  std::string glb = "glTF";
+  AppendU32(2, &glb);
+  AppendU32(static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()), &glb);
+  AppendU32(static_cast<std::uint32_t>(text.size()), &glb);
+  glb += "JSON" + text;
+  AppendU32(static_cast<std::uint32_t>(bin.size()), &glb);
+  glb.append("BIN\0", 4);
+  return glb + bin;
+}
+
+// 4 floats of vertex data in view 0, 2 shorts of indices in view 1.
+json Model() {
+  return json::parse(R"({
+    "buffers": [{"byteLength": 20}],
+    "bufferViews": [{"buffer": 0, "byteLength": 16}, {"buffer": 0, "byteOffset": 16, "byteLength": 4}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 1, "type": "VEC4"},
+                  {"bufferView": 1, "componentType": 5123, "count": 2, "type": "SCALAR"}]})");
+}
+
+std::string Write(const std::string& name, const std::string& bytes) {
+  // A folder per test and file: ctest runs the tests of this file in parallel.
+  const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  const std::string path = testing::FreshTempDir("gltf_bounds_" + test + "_" + name) + "/" + name;
+  std::ofstream(path, std::ios::binary) << bytes;
+  return path;
+}
+
+std::string Refusal(const std::string& name, const std::string& bytes) {
+  const std::string path = Write(name, bytes);
+  return InputErrorMessage([&] { CheckGltfBounds(path, "mesh 'm'"); });
+}
+
+TEST(GltfBounds, AcceptsAConsistentFileAndTheCommittedMeshes) {
+  EXPECT_EQ(Refusal("ok.glb", Glb(Model(), std::string(20, 'x'))), "(no InputError)");
+  for (const char* mesh : {"hand_right.glb", "hand_left.glb"}) {
+    const std::string path = std::string(HANDLOOP_SOURCE_DIR) + "/meshes/" + mesh;
+    EXPECT_EQ(InputErrorMessage([&] { CheckGltfBounds(path, mesh); }), "(no InputError)");
+  }
+  EXPECT_EQ(Refusal("any.fbx", "not looked at"), "(no InputError)");
+}
+
+TEST(GltfBounds, RefusesDataOutsideWhatHoldsIt) {
+  json gltf = Model();
+  gltf["accessors"][1]["byteOffset"] = 1;  // 2 shorts from byte 1 of a 4-byte view
+  EXPECT_THAT(Refusal("a.glb", Glb(gltf, std::string(20, 'x'))),
+              HasSubstr("mesh 'm': glTF accessor 1 reads past the end of bufferView 1"));
+  gltf = Model();
+  gltf["bufferViews"][0]["byteStride"] = 32;
+  gltf["accessors"][0]["count"] = 2;
+  EXPECT_THAT(Refusal("b.glb", Glb(gltf, std::string(20, 'x'))),
+              HasSubstr("accessor 0 reads past the end of bufferView 0"));
+  gltf = Model();
+  gltf["bufferViews"][1]["byteOffset"] = 17;
+  EXPECT_THAT(Refusal("c.glb", Glb(gltf, std::string(20, 'x'))),
+              HasSubstr("glTF bufferView 1 lies outside its buffer"));
+  gltf = Model();
+  gltf["buffers"][0]["byteLength"] = 24;
+  EXPECT_THAT(Refusal("d.glb", Glb(gltf, std::string(20, 'x'))),
+              HasSubstr("glTF buffer 0 is longer than its data"));
+  gltf = Model();
+  gltf["accessors"][0]["count"] = -1;
+  EXPECT_THAT(Refusal("e.glb", Glb(gltf, std::string(20, 'x'))),
+              HasSubstr("accessor 0: 'count' is not a non-negative integer"));
+  gltf = Model();
+  gltf["accessors"][0]["bufferView"] = 7;
+  EXPECT_THAT(Refusal("f.glb", Glb(gltf, std::string(20, 'x'))), HasSubstr("no such bufferView"));
+  std::string truncated = Glb(Model(), std::string(20, 'x'));
+  truncated.resize(truncated.size() - 8);
+  EXPECT_THAT(Refusal("g.glb", truncated), HasSubstr("not a well-formed GLB"));
+}
+
+TEST(GltfBounds, ChecksDataUrisAndExternalBuffersOfTextGltf) {
+  json gltf = Model();
+  gltf["buffers"][0]["uri"] = "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAAAAAA==";
+  EXPECT_THAT(Refusal("a.gltf", gltf.dump()), HasSubstr("glTF buffer 0 is longer than its data"));
+  gltf["buffers"][0]["uri"] = "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAAAAAAAAAAAA";
+  EXPECT_EQ(Refusal("b.gltf", gltf.dump()), "(no InputError)");  // 21 bytes hold 20
+  gltf["buffers"][0]["uri"] = "missing.bin";
+  EXPECT_THAT(Refusal("c.gltf", gltf.dump()), HasSubstr("cannot read its file 'missing.bin'"));
+}
+
+// The mesh_fuzzer finding: an accessor's byteOffset 0 -> 5 in the cut-down hand made
+// assimp 5.2 copy past its buffer. The loader now refuses the file first.
+TEST(GltfBounds, TheRigLoaderRefusesTheFuzzFinding) {
+  const std::string path = std::string(HANDLOOP_SOURCE_DIR) + "/meshes/hand_right.glb";
+  std::ifstream in(path, std::ios::binary);
+  const std::string glb((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::uint32_t json_length = 0;
+  std::memcpy(&json_length, glb.data() + 12, 4);
+  json gltf = json::parse(glb.substr(20, json_length));
+  const std::string bin = glb.substr(20 + json_length + 8);
+  const size_t last = gltf["accessors"].size() - 1;
+  gltf["accessors"][last]["byteOffset"] = 5;
+  const std::string damaged = Write("damaged.glb", Glb(gltf, bin));
+  EXPECT_THAT(InputErrorMessage([&] { LoadHandRig(damaged); }),
+              HasSubstr("glTF accessor " + std::to_string(last) + " reads past the end"));
+}
+
+}  // namespace
+}  // namespace handloop::sim::internal
