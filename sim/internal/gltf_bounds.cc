@@ -150,6 +150,25 @@ void CheckAccessors(const json& accessors, const json& views,
   }
 }
 
+// assimp 5.2 dereferences a skin's inverse bind matrices unchecked (a skin without
+// them crashed it; glTF makes them optional, a hand rig needs them anyway).
+void CheckSkins(const json& skins, const json& accessors) {
+  for (size_t i = 0; skins.is_array() && i < skins.size(); ++i) {
+    const std::string what = "glTF skin " + std::to_string(i);
+    const json& joints = Member(skins[i], "joints");
+    const json& matrices = Member(skins[i], "inverseBindMatrices");
+    if (!joints.is_array() || !matrices.is_number_unsigned() || !accessors.is_array() ||
+        matrices.get<std::uint64_t>() >= accessors.size()) {
+      throw InputError(what + " has no joints or no inverseBindMatrices accessor");
+    }
+    const json& accessor = accessors[matrices.get<std::uint64_t>()];
+    if (Member(accessor, "type") != "MAT4" || Member(accessor, "componentType") != 5126 ||
+        Size(accessor, "count", std::nullopt, what) < joints.size()) {
+      throw InputError(what + ": inverseBindMatrices is not one float MAT4 per joint");
+    }
+  }
+}
+
 }  // namespace
 
 void CheckGltfBounds(const std::filesystem::path& file, const std::string& where) {
@@ -161,7 +180,11 @@ void CheckGltfBounds(const std::filesystem::path& file, const std::string& where
   std::optional<GlbChunks> glb;
   if (extension == ".glb") glb = SplitGlb(bytes, where);
   const json gltf = json::parse(glb ? glb->json : bytes, nullptr, false);
-  if (gltf.is_discarded() || !gltf.is_object()) return;  // assimp says what is wrong
+  // What this check cannot read, assimp must not read either (its lenient parser took
+  // a name with a byte that is not UTF-8 and then crashed on the rest).
+  if (gltf.is_discarded() || !gltf.is_object()) {
+    throw InputError(where + ": its glTF JSON is not a valid UTF-8 JSON object");
+  }
 
   try {
     const json& buffers = Member(gltf, "buffers");
@@ -188,6 +211,7 @@ void CheckGltfBounds(const std::filesystem::path& file, const std::string& where
       view_lengths.push_back(length);
     }
     if (accessors.is_array()) CheckAccessors(accessors, views, view_lengths);
+    CheckSkins(Member(gltf, "skins"), accessors);
   } catch (const InputError& error) {
     throw InputError(where + ": " + error.what());
   }

@@ -201,7 +201,8 @@ TEST(RigIo, BadFilesAreRefusedWithTheirName) {
   std::string corrupt = bytes;
   for (size_t i = 20; i < 200 && i < corrupt.size(); ++i) corrupt[i] = '#';
   std::ofstream(dir + "/corrupt.glb", std::ios::binary) << corrupt;
-  EXPECT_THAT(LoadError(dir + "/corrupt.glb"), HasSubstr("corrupt.glb': cannot read"));
+  EXPECT_THAT(LoadError(dir + "/corrupt.glb"),
+              HasSubstr("corrupt.glb': its glTF JSON is not a valid UTF-8 JSON object"));
 
   HandMesh unskinned = mesh;
   RigSaveOptions duplicated;

@@ -20,6 +20,20 @@ inline double EnvironmentNumber(const char* name, double fallback) {
   return value ? std::atof(value) : fallback;
 }
 
+// A glTF 2.0 binary of `json_text` and a BIN chunk `bin`, each padded to 4 bytes as
+// the format wants (spaces and zeros).
+inline std::string GlbBytes(std::string json_text, std::string bin) {
+  while (json_text.size() % 4 != 0) json_text += ' ';
+  while (bin.size() % 4 != 0) bin += '\0';
+  const auto u32 = [](size_t value) {
+    std::string bytes(4, '\0');
+    for (int i = 0; i < 4; ++i) bytes[i] = static_cast<char>((value >> (8 * i)) & 0xff);
+    return bytes;
+  };
+  return "glTF" + u32(2) + u32(12 + 8 + json_text.size() + 8 + bin.size()) + u32(json_text.size()) +
+         "JSON" + json_text + u32(bin.size()) + std::string("BIN\0", 4) + bin;
+}
+
 // The message of the InputError call throws, or "(no InputError)".
 inline std::string InputErrorMessage(const std::function<void()>& call) {
   try {

@@ -2,35 +2,19 @@
 
 #include <gtest/gtest.h>
 
-#include <cstdint>
-#include <cstring>
+#include <string>
+
+#include "tests/sim/test_helpers.h"
 
 namespace handloop::sim::internal {
 namespace {
 
-void AppendU32(std::uint32_t value, std::string* bytes) {
-  char raw[4];
-  std::memcpy(raw, &value, 4);
-  bytes->append(raw, 4);
-}
-
 // A GLB whose BIN chunk has views over [0, 8) and [12, 16); bytes 8-11 and 16-19 are
 // covered by no view and hold junk.
 std::string MakeGlb() {
-  std::string json = R"({"bufferViews":[{"buffer":0,"byteLength":8},)"
-                     R"({"buffer":0,"byteOffset":12,"byteLength":4}]})";
-  while (json.size() % 4 != 0) json += ' ';
-  const std::string bin = "AAAAAAAAjunkBBBBjunk";
-  std::string glb = "glTF";
-  AppendU32(2, &glb);
-  AppendU32(static_cast<std::uint32_t>(12 + 8 + json.size() + 8 + bin.size()), &glb);
-  AppendU32(static_cast<std::uint32_t>(json.size()), &glb);
-  glb += "JSON";
-  glb += json;
-  AppendU32(static_cast<std::uint32_t>(bin.size()), &glb);
-  glb.append("BIN\0", 4);
-  glb += bin;
-  return glb;
+  return testing::GlbBytes(R"({"bufferViews":[{"buffer":0,"byteLength":8},)"
+                           R"({"buffer":0,"byteOffset":12,"byteLength":4}]})",
+                           "AAAAAAAAjunkBBBBjunk");
 }
 
 TEST(GlbBytes, ZeroesExactlyTheBytesNoBufferViewCovers) {

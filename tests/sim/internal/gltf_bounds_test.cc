@@ -19,25 +19,9 @@ using nlohmann::json;
 using ::testing::HasSubstr;
 using testing::InputErrorMessage;
 
-void AppendU32(std::uint32_t value, std::string* bytes) {
-  char raw[4];
-  std::memcpy(raw, &value, 4);
-  bytes->append(raw, 4);
-}
-
-// A GLB of `gltf` and `bin` (both padded to 4 bytes as the format wants).
-std::string Glb(const json& gltf, std::string bin) {
-  std::string text = gltf.dump();
-  while (text.size() % 4 != 0) text += ' ';
-  while (bin.size() % 4 != 0) bin += '\0';
-  std::string glb = "glTF";
-  AppendU32(2, &glb);
-  AppendU32(static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()), &glb);
-  AppendU32(static_cast<std::uint32_t>(text.size()), &glb);
-  glb += "JSON" + text;
-  AppendU32(static_cast<std::uint32_t>(bin.size()), &glb);
-  glb.append("BIN\0", 4);
-  return glb + bin;
+// A GLB of `gltf` and `bin`.
+std::string Glb(const json& gltf, const std::string& bin) {
+  return testing::GlbBytes(gltf.dump(), bin);
 }
 
 // 4 floats of vertex data in view 0, 2 shorts of indices in view 1.
@@ -96,6 +80,9 @@ TEST(GltfBounds, RefusesDataOutsideWhatHoldsIt) {
   gltf = Model();
   gltf["accessors"][0]["bufferView"] = 7;
   EXPECT_THAT(Refusal("f.glb", Glb(gltf, std::string(20, 'x'))), HasSubstr("no such bufferView"));
+  std::string not_utf8 = Model().dump();
+  not_utf8.insert(not_utf8.find("buffers") + 3, "\x8d");  // the third finding's byte
+  EXPECT_THAT(Refusal("h.gltf", not_utf8), HasSubstr("is not a valid UTF-8 JSON object"));
   std::string truncated = Glb(Model(), std::string(20, 'x'));
   truncated.resize(truncated.size() - 8);
   EXPECT_THAT(Refusal("g.glb", truncated), HasSubstr("not a well-formed GLB"));
@@ -111,7 +98,7 @@ TEST(GltfBounds, ChecksDataUrisAndExternalBuffersOfTextGltf) {
   EXPECT_THAT(Refusal("c.gltf", gltf.dump()), HasSubstr("cannot read its file 'missing.bin'"));
 }
 
-// The mesh_fuzzer finding: an accessor's byteOffset 0 -> 5 in the cut-down hand made
+// The mesh_fuzzer findings: an accessor's byteOffset 0 -> 5 in the cut-down hand made
 // assimp 5.2 copy past its buffer. The loader now refuses the file first.
 TEST(GltfBounds, TheRigLoaderRefusesTheFuzzFinding) {
   const std::string path = std::string(HANDLOOP_SOURCE_DIR) + "/meshes/hand_right.glb";
@@ -121,11 +108,23 @@ TEST(GltfBounds, TheRigLoaderRefusesTheFuzzFinding) {
   std::memcpy(&json_length, glb.data() + 12, 4);
   json gltf = json::parse(glb.substr(20, json_length));
   const std::string bin = glb.substr(20 + json_length + 8);
+  json damaged = gltf;
   const size_t last = gltf["accessors"].size() - 1;
-  gltf["accessors"][last]["byteOffset"] = 5;
-  const std::string damaged = Write("damaged.glb", Glb(gltf, bin));
-  EXPECT_THAT(InputErrorMessage([&] { LoadHandRig(damaged); }),
+  damaged["accessors"][last]["byteOffset"] = 5;
+  const std::string offset = Write("offset.glb", Glb(damaged, bin));
+  EXPECT_THAT(InputErrorMessage([&] { LoadHandRig(offset); }),
               HasSubstr("glTF accessor " + std::to_string(last) + " reads past the end"));
+  // The second: a skin whose "inverseBindMatrices" key a mutation renamed (a null read).
+  damaged = gltf;
+  damaged["skins"][0].erase("inverseBindMatrices");
+  const std::string no_matrices = Write("no_matrices.glb", Glb(damaged, bin));
+  EXPECT_THAT(InputErrorMessage([&] { LoadHandRig(no_matrices); }),
+              HasSubstr("glTF skin 0 has no joints or no inverseBindMatrices accessor"));
+  damaged = gltf;
+  damaged["skins"][0]["joints"].push_back(0);  // one joint more than matrices
+  const std::string short_matrices = Write("short_matrices.glb", Glb(damaged, bin));
+  EXPECT_THAT(InputErrorMessage([&] { LoadHandRig(short_matrices); }),
+              HasSubstr("inverseBindMatrices is not one float MAT4 per joint"));
 }
 
 }  // namespace

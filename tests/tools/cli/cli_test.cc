@@ -145,7 +145,7 @@ TEST_F(CliTest, BadInputGivesOneMessageExitTwoAndNoOutput) {
   const std::string bytes((std::istreambuf_iterator<char>(whole)),
                           std::istreambuf_iterator<char>());
   std::ofstream(dir_ + "/truncated.glb", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
-  ExpectBadInput("--mesh " + dir_ + "/truncated.glb", "truncated.glb': cannot read");
+  ExpectBadInput("--mesh " + dir_ + "/truncated.glb", "truncated.glb': not a well-formed GLB");
   std::ofstream(dir_ + "/rigid.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
   ExpectBadInput("--mesh " + dir_ + "/rigid.obj", "no skinned mesh");
   sim::RigSaveOptions unmapped;
@@ -159,7 +159,7 @@ TEST_F(CliTest, BadInputGivesOneMessageExitTwoAndNoOutput) {
                     duplicated);
   ExpectBadInput("--mesh " + dir_ + "/duplicated.glb", "both map to joint 'index_mcp'");
   std::ofstream(dir_ + "/corrupt.glb") << "glTF this is not";
-  ExpectBadInput("--mesh " + dir_ + "/corrupt.glb", "corrupt.glb': cannot read");
+  ExpectBadInput("--mesh " + dir_ + "/corrupt.glb", "corrupt.glb': not a well-formed GLB");
 }
 
 TEST_F(CliTest, RenderAppliesTheSensorModelAndRecordsTheProfile) {
