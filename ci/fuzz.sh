@@ -44,12 +44,13 @@ run_target() {
   # Inputs per target in CI: about 20 s each at 2 targets at once on this 2-core machine.
   local bound
   case "$target" in
-    forest_fuzzer | tracker_config_fuzzer) bound=(-runs=200000) ;;
+    forest_fuzzer) bound=(-runs=500000) ;;
+    tracker_config_fuzzer) bound=(-runs=300000) ;;
     depth_png_fuzzer | recording_fuzzer) bound=(-runs=40000) ;;
     scenario_fuzzer | sensor_profile_fuzzer | report_comparison_fuzzer) bound=(-runs=25000) ;;
     merge_fuzzer) bound=(-runs=15000) ;;
     rig_mapping_fuzzer) bound=(-runs=8000) ;;
-    mesh_fuzzer) bound=(-runs=4000) ;;
+    mesh_fuzzer) bound=(-runs=40000) ;;
     *) bound=(-runs=10000) ;;
   esac
   [ -n "$seconds" ] && bound=(-max_total_time="$seconds")
