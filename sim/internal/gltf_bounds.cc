@@ -21,6 +21,7 @@ using Bytes = unsigned __int128;  // no sum or product of 64-bit sizes overflows
 struct GlbChunks {
   std::string json;
   std::optional<std::uint64_t> bin_length;
+  std::string bin;
 };
 
 GlbChunks SplitGlb(const std::string& bytes, const std::string& where) {
@@ -29,8 +30,11 @@ GlbChunks SplitGlb(const std::string& bytes, const std::string& where) {
     throw InputError(where + ": not a well-formed GLB (its header or chunk lengths do not " +
                      "match the file)");
   }
-  GlbChunks chunks{bytes.substr(layout->json_start, layout->json_length), std::nullopt};
-  if (layout->has_bin) chunks.bin_length = layout->bin_length;
+  GlbChunks chunks{bytes.substr(layout->json_start, layout->json_length), std::nullopt, ""};
+  if (layout->has_bin) {
+    chunks.bin_length = layout->bin_length;
+    chunks.bin = bytes.substr(layout->bin_start, layout->bin_length);
+  }
   return chunks;
 }
 
@@ -45,32 +49,53 @@ std::uint64_t Size(const json& object, const char* key, std::optional<std::uint6
   return value.get<std::uint64_t>();
 }
 
-// Bytes a base64 data: URI holds, nullopt if uri is not one.
-std::optional<std::uint64_t> DataUriBytes(const std::string& uri) {
+// The bytes of a base64 data: URI, nullopt if uri is not one; InputError if its
+// base64 is not valid (assimp decodes leniently).
+std::optional<std::string> DataUriBytes(const std::string& uri, const std::string& what) {
   const size_t marker = uri.find(";base64,");
   if (uri.rfind("data:", 0) != 0 || marker == std::string::npos) return std::nullopt;
-  std::uint64_t characters = uri.size() - marker - 8;
-  std::uint64_t padding = 0;
-  for (size_t i = uri.size(); i > marker + 8 && uri[i - 1] == '=' && padding < 2; --i) ++padding;
-  return characters / 4 * 3 - std::min(padding, characters / 4 * 3);
+  static const std::string kAlphabet =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::uint32_t bits = 0;
+  int count = 0;
+  size_t end = uri.size();
+  while (end > marker + 8 && uri[end - 1] == '=') --end;
+  for (size_t i = marker + 8; i < end; ++i) {
+    const size_t value = kAlphabet.find(uri[i]);
+    if (value == std::string::npos) throw InputError(what + ": data URI is not valid base64");
+    bits = (bits << 6) | static_cast<std::uint32_t>(value);
+    if (++count == 4) {
+      out += static_cast<char>(bits >> 16);
+      out += static_cast<char>(bits >> 8);
+      out += static_cast<char>(bits);
+      bits = 0;
+      count = 0;
+    }
+  }
+  if (count == 1) throw InputError(what + ": data URI is not valid base64");
+  if (count >= 2) out += static_cast<char>(bits >> (6 * count - 8));
+  if (count == 3) out += static_cast<char>(bits >> 2);
+  return out;
 }
 
-// Bytes available to buffer `index`: the BIN chunk, a data: URI or an external file.
-std::uint64_t AvailableBytes(const json& buffer, size_t index, const GlbChunks* glb,
-                             const std::filesystem::path& file, const std::string& what) {
+// The data of buffer `index`: the BIN chunk, a data: URI or an external file.
+std::string BufferData(const json& buffer, size_t index, const GlbChunks* glb,
+                       const std::filesystem::path& file, const std::string& what) {
   const json& uri = Member(buffer, "uri");
   if (uri.is_null()) {
-    if (glb != nullptr && index == 0 && glb->bin_length) return *glb->bin_length;
+    if (glb != nullptr && index == 0 && glb->bin_length) return glb->bin;
     throw InputError(what + " has no data (no uri and no GLB BIN chunk)");
   }
   if (!uri.is_string()) throw InputError(what + ": 'uri' is not text");
   const std::string text = uri.get<std::string>();
-  if (const auto bytes = DataUriBytes(text)) return *bytes;
+  if (auto bytes = DataUriBytes(text, what)) return std::move(*bytes);
   if (text.rfind("data:", 0) == 0) throw InputError(what + ": data URI is not base64");
   std::error_code error;
-  const auto size = std::filesystem::file_size(file.parent_path() / text, error);
-  if (error) throw InputError(what + ": cannot read its file '" + text + "'");
-  return size;
+  if (!std::filesystem::is_regular_file(file.parent_path() / text, error)) {
+    throw InputError(what + ": cannot read its file '" + text + "'");
+  }
+  return ReadWholeFile(file.parent_path() / text);
 }
 
 std::uint64_t ComponentBytes(const json& component_type, const std::string& what) {
@@ -150,6 +175,55 @@ void CheckAccessors(const json& accessors, const json& views,
   }
 }
 
+// Every index of every mesh primitive names one of its vertices (assimp 5.2 followed
+// out-of-range indices of a line-loop primitive through a null pointer).
+void CheckIndices(const json& meshes, const json& accessors, const json& views,
+                  const std::vector<std::string>& buffers) {
+  for (size_t m = 0; meshes.is_array() && m < meshes.size(); ++m) {
+    const json& primitives = Member(meshes[m], "primitives");
+    for (size_t p = 0; primitives.is_array() && p < primitives.size(); ++p) {
+      const std::string what = "glTF mesh " + std::to_string(m) + " primitive " + std::to_string(p);
+      const json& indices = Member(primitives[p], "indices");
+      if (indices.is_null()) continue;
+      const json& position = Member(Member(primitives[p], "attributes"), "POSITION");
+      if (!position.is_number_unsigned() || !indices.is_number_unsigned() ||
+          position.get<std::uint64_t>() >= accessors.size() ||
+          indices.get<std::uint64_t>() >= accessors.size()) {
+        throw InputError(what + ": no POSITION or indices accessor");
+      }
+      const std::uint64_t vertices =
+          Size(accessors[position.get<std::uint64_t>()], "count", std::nullopt, what);
+      const json& accessor = accessors[indices.get<std::uint64_t>()];
+      const std::uint64_t size = ComponentBytes(Member(accessor, "componentType"), what);
+      if (Member(accessor, "type") != "SCALAR" || Member(accessor, "componentType") == 5126 ||
+          Member(accessor, "componentType") == 5120 || Member(accessor, "componentType") == 5122 ||
+          !Member(accessor, "sparse").is_null()) {
+        throw InputError(what + ": indices are not unsigned scalars");
+      }
+      const json& view_index = Member(accessor, "bufferView");
+      if (view_index.is_null()) continue;                         // all zeros
+      const json& view = views[view_index.get<std::uint64_t>()];  // checked in range
+      const std::string& data = buffers[Size(view, "buffer", std::nullopt, what)];
+      const std::uint64_t start =
+          Size(view, "byteOffset", 0, what) + Size(accessor, "byteOffset", 0, what);
+      const std::uint64_t stride = std::max(Size(view, "byteStride", size, what), size);
+      const std::uint64_t count = Size(accessor, "count", std::nullopt, what);
+      for (std::uint64_t i = 0; i < count; ++i) {
+        std::uint32_t value = 0;  // little endian, as glTF
+        for (std::uint64_t b = 0; b < size; ++b) {
+          value |=
+              static_cast<std::uint32_t>(static_cast<unsigned char>(data[start + i * stride + b]))
+              << (8 * b);
+        }
+        if (value >= vertices) {
+          throw InputError(what + ": index " + std::to_string(i) + " is " + std::to_string(value) +
+                           ", beyond its " + std::to_string(vertices) + " vertices");
+        }
+      }
+    }
+  }
+}
+
 // assimp 5.2 dereferences a skin's inverse bind matrices unchecked (a skin without
 // them crashed it; glTF makes them optional, a hand rig needs them anyway).
 void CheckSkins(const json& skins, const json& accessors) {
@@ -191,12 +265,12 @@ void CheckGltfBounds(const std::filesystem::path& file, const std::string& where
     const json& views = Member(gltf, "bufferViews");
     const json& accessors = Member(gltf, "accessors");
     std::vector<std::uint64_t> buffer_lengths;
+    std::vector<std::string> buffer_data;
     for (size_t i = 0; buffers.is_array() && i < buffers.size(); ++i) {
       const std::string what = "glTF buffer " + std::to_string(i);
       const std::uint64_t length = Size(buffers[i], "byteLength", std::nullopt, what);
-      if (length > AvailableBytes(buffers[i], i, glb ? &*glb : nullptr, file, what)) {
-        throw InputError(what + " is longer than its data");
-      }
+      buffer_data.push_back(BufferData(buffers[i], i, glb ? &*glb : nullptr, file, what));
+      if (length > buffer_data.back().size()) throw InputError(what + " is longer than its data");
       buffer_lengths.push_back(length);
     }
     std::vector<std::uint64_t> view_lengths;
@@ -212,6 +286,7 @@ void CheckGltfBounds(const std::filesystem::path& file, const std::string& where
     }
     if (accessors.is_array()) CheckAccessors(accessors, views, view_lengths);
     CheckSkins(Member(gltf, "skins"), accessors);
+    CheckIndices(Member(gltf, "meshes"), accessors, views, buffer_data);
   } catch (const InputError& error) {
     throw InputError(where + ": " + error.what());
   }

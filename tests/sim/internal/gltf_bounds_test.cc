@@ -94,6 +94,8 @@ TEST(GltfBounds, ChecksDataUrisAndExternalBuffersOfTextGltf) {
   EXPECT_THAT(Refusal("a.gltf", gltf.dump()), HasSubstr("glTF buffer 0 is longer than its data"));
   gltf["buffers"][0]["uri"] = "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAAAAAAAAAAAA";
   EXPECT_EQ(Refusal("b.gltf", gltf.dump()), "(no InputError)");  // 21 bytes hold 20
+  gltf["buffers"][0]["uri"] = "data:application/octet-stream;base64,AAAA AAAAAAAAAAAAAAAAAAAAAAAA";
+  EXPECT_THAT(Refusal("s.gltf", gltf.dump()), HasSubstr("data URI is not valid base64"));
   gltf["buffers"][0]["uri"] = "missing.bin";
   EXPECT_THAT(Refusal("c.gltf", gltf.dump()), HasSubstr("cannot read its file 'missing.bin'"));
 }
@@ -114,6 +116,17 @@ TEST(GltfBounds, TheRigLoaderRefusesTheFuzzFinding) {
   const std::string offset = Write("offset.glb", Glb(damaged, bin));
   EXPECT_THAT(InputErrorMessage([&] { LoadHandRig(offset); }),
               HasSubstr("glTF accessor " + std::to_string(last) + " reads past the end"));
+  // The fourth: a line-loop primitive whose indices name vertices it does not have.
+  damaged = gltf;
+  damaged["meshes"][0]["primitives"][0]["mode"] = 2;
+  std::string bad_index_bin = bin;
+  const json& indices = gltf["accessors"][gltf["meshes"][0]["primitives"][0]["indices"].get<int>()];
+  const size_t at = gltf["bufferViews"][indices["bufferView"].get<int>()].value("byteOffset", 0) +
+                    indices.value("byteOffset", 0);
+  bad_index_bin[at] = bad_index_bin[at + 1] = '\x2c';  // 11308, as in the finding
+  const std::string bad_index = Write("bad_index.glb", Glb(damaged, bad_index_bin));
+  EXPECT_THAT(InputErrorMessage([&] { LoadHandRig(bad_index); }),
+              HasSubstr("glTF mesh 0 primitive 0: index 0 is 11308, beyond its"));
   // The second: a skin whose "inverseBindMatrices" key a mutation renamed (a null read).
   damaged = gltf;
   damaged["skins"][0].erase("inverseBindMatrices");
@@ -125,6 +138,14 @@ TEST(GltfBounds, TheRigLoaderRefusesTheFuzzFinding) {
   const std::string short_matrices = Write("short_matrices.glb", Glb(damaged, bin));
   EXPECT_THAT(InputErrorMessage([&] { LoadHandRig(short_matrices); }),
               HasSubstr("inverseBindMatrices is not one float MAT4 per joint"));
+}
+
+// The fourth finding's file itself (the minimized crash, without the fuzzer's format byte).
+TEST(GltfBounds, TheRigLoaderRefusesTheLineLoopFinding) {
+  const std::string path = std::string(HANDLOOP_SOURCE_DIR) +
+                           "/tests/data/fuzz_regressions/mesh_line_loop_out_of_range_indices.glb";
+  EXPECT_THAT(InputErrorMessage([&] { LoadHandRig(path); }),
+              HasSubstr("glTF mesh 0 primitive 0: index 0 is 11312, beyond its 48 vertices"));
 }
 
 }  // namespace
