@@ -17,11 +17,10 @@ namespace {
 using nlohmann::json;
 using Bytes = unsigned __int128;  // no sum or product of 64-bit sizes overflows
 
-// The JSON chunk and the BIN chunk's length of a GLB.
+// The JSON chunk and the BIN chunk of a GLB.
 struct GlbChunks {
   std::string json;
-  std::optional<std::uint64_t> bin_length;
-  std::string bin;
+  std::optional<std::string> bin;
 };
 
 GlbChunks SplitGlb(const std::string& bytes, const std::string& where) {
@@ -30,12 +29,18 @@ GlbChunks SplitGlb(const std::string& bytes, const std::string& where) {
     throw InputError(where + ": not a well-formed GLB (its header or chunk lengths do not " +
                      "match the file)");
   }
-  GlbChunks chunks{bytes.substr(layout->json_start, layout->json_length), std::nullopt, ""};
-  if (layout->has_bin) {
-    chunks.bin_length = layout->bin_length;
-    chunks.bin = bytes.substr(layout->bin_start, layout->bin_length);
-  }
+  GlbChunks chunks{bytes.substr(layout->json_start, layout->json_length), std::nullopt};
+  if (layout->has_bin) chunks.bin = bytes.substr(layout->bin_start, layout->bin_length);
   return chunks;
+}
+
+// The array member `key` of the top-level object, empty if absent; InputError if it is
+// something else (the checks below index into these arrays).
+json ArrayMember(const json& gltf, const char* key) {
+  const json& value = Member(gltf, key);
+  if (value.is_null()) return json::array();
+  if (!value.is_array()) throw InputError(std::string("glTF '") + key + "' is not an array");
+  return value;
 }
 
 // A non-negative integer member, `fallback` if absent; InputError otherwise.
@@ -84,7 +89,7 @@ std::string BufferData(const json& buffer, size_t index, const GlbChunks* glb,
                        const std::filesystem::path& file, const std::string& what) {
   const json& uri = Member(buffer, "uri");
   if (uri.is_null()) {
-    if (glb != nullptr && index == 0 && glb->bin_length) return glb->bin;
+    if (glb != nullptr && index == 0 && glb->bin) return *glb->bin;
     throw InputError(what + " has no data (no uri and no GLB BIN chunk)");
   }
   if (!uri.is_string()) throw InputError(what + ": 'uri' is not text");
@@ -179,7 +184,7 @@ void CheckAccessors(const json& accessors, const json& views,
 // out-of-range indices of a line-loop primitive through a null pointer).
 void CheckIndices(const json& meshes, const json& accessors, const json& views,
                   const std::vector<std::string>& buffers) {
-  for (size_t m = 0; meshes.is_array() && m < meshes.size(); ++m) {
+  for (size_t m = 0; m < meshes.size(); ++m) {
     const json& primitives = Member(meshes[m], "primitives");
     for (size_t p = 0; primitives.is_array() && p < primitives.size(); ++p) {
       const std::string what = "glTF mesh " + std::to_string(m) + " primitive " + std::to_string(p);
@@ -194,12 +199,12 @@ void CheckIndices(const json& meshes, const json& accessors, const json& views,
       const std::uint64_t vertices =
           Size(accessors[position.get<std::uint64_t>()], "count", std::nullopt, what);
       const json& accessor = accessors[indices.get<std::uint64_t>()];
-      const std::uint64_t size = ComponentBytes(Member(accessor, "componentType"), what);
-      if (Member(accessor, "type") != "SCALAR" || Member(accessor, "componentType") == 5126 ||
-          Member(accessor, "componentType") == 5120 || Member(accessor, "componentType") == 5122 ||
-          !Member(accessor, "sparse").is_null()) {
+      const json& component = Member(accessor, "componentType");
+      if (Member(accessor, "type") != "SCALAR" || !Member(accessor, "sparse").is_null() ||
+          (component != 5121 && component != 5123 && component != 5125)) {
         throw InputError(what + ": indices are not unsigned scalars");
       }
+      const std::uint64_t size = ComponentBytes(component, what);
       const json& view_index = Member(accessor, "bufferView");
       if (view_index.is_null()) continue;                         // all zeros
       const json& view = views[view_index.get<std::uint64_t>()];  // checked in range
@@ -227,11 +232,11 @@ void CheckIndices(const json& meshes, const json& accessors, const json& views,
 // assimp 5.2 dereferences a skin's inverse bind matrices unchecked (a skin without
 // them crashed it; glTF makes them optional, a hand rig needs them anyway).
 void CheckSkins(const json& skins, const json& accessors) {
-  for (size_t i = 0; skins.is_array() && i < skins.size(); ++i) {
+  for (size_t i = 0; i < skins.size(); ++i) {
     const std::string what = "glTF skin " + std::to_string(i);
     const json& joints = Member(skins[i], "joints");
     const json& matrices = Member(skins[i], "inverseBindMatrices");
-    if (!joints.is_array() || !matrices.is_number_unsigned() || !accessors.is_array() ||
+    if (!joints.is_array() || !matrices.is_number_unsigned() ||
         matrices.get<std::uint64_t>() >= accessors.size()) {
       throw InputError(what + " has no joints or no inverseBindMatrices accessor");
     }
@@ -261,12 +266,12 @@ void CheckGltfBounds(const std::filesystem::path& file, const std::string& where
   }
 
   try {
-    const json& buffers = Member(gltf, "buffers");
-    const json& views = Member(gltf, "bufferViews");
-    const json& accessors = Member(gltf, "accessors");
+    const json buffers = ArrayMember(gltf, "buffers");
+    const json views = ArrayMember(gltf, "bufferViews");
+    const json accessors = ArrayMember(gltf, "accessors");
     std::vector<std::uint64_t> buffer_lengths;
     std::vector<std::string> buffer_data;
-    for (size_t i = 0; buffers.is_array() && i < buffers.size(); ++i) {
+    for (size_t i = 0; i < buffers.size(); ++i) {
       const std::string what = "glTF buffer " + std::to_string(i);
       const std::uint64_t length = Size(buffers[i], "byteLength", std::nullopt, what);
       buffer_data.push_back(BufferData(buffers[i], i, glb ? &*glb : nullptr, file, what));
@@ -274,7 +279,7 @@ void CheckGltfBounds(const std::filesystem::path& file, const std::string& where
       buffer_lengths.push_back(length);
     }
     std::vector<std::uint64_t> view_lengths;
-    for (size_t i = 0; views.is_array() && i < views.size(); ++i) {
+    for (size_t i = 0; i < views.size(); ++i) {
       const std::string what = "glTF bufferView " + std::to_string(i);
       const std::uint64_t buffer = Size(views[i], "buffer", std::nullopt, what);
       const std::uint64_t length = Size(views[i], "byteLength", std::nullopt, what);
@@ -284,9 +289,9 @@ void CheckGltfBounds(const std::filesystem::path& file, const std::string& where
       }
       view_lengths.push_back(length);
     }
-    if (accessors.is_array()) CheckAccessors(accessors, views, view_lengths);
-    CheckSkins(Member(gltf, "skins"), accessors);
-    CheckIndices(Member(gltf, "meshes"), accessors, views, buffer_data);
+    CheckAccessors(accessors, views, view_lengths);
+    CheckSkins(ArrayMember(gltf, "skins"), accessors);
+    CheckIndices(ArrayMember(gltf, "meshes"), accessors, views, buffer_data);
   } catch (const InputError& error) {
     throw InputError(where + ": " + error.what());
   }

@@ -100,6 +100,19 @@ TEST(GltfBounds, ChecksDataUrisAndExternalBuffersOfTextGltf) {
   EXPECT_THAT(Refusal("c.gltf", gltf.dump()), HasSubstr("cannot read its file 'missing.bin'"));
 }
 
+// Top-level members the check indexes must be arrays: an object for bufferViews let a
+// JSON type error escape without the file's name.
+TEST(GltfBounds, RefusesTopLevelMembersThatAreNotArrays) {
+  json gltf = Model();
+  gltf["buffers"][0]["uri"] = "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAAAAAAAAAAAA";
+  for (const char* key : {"buffers", "bufferViews", "accessors", "meshes", "skins"}) {
+    json bad = gltf;
+    bad[key] = json{{"a", 1}};
+    EXPECT_EQ(Refusal(std::string(key) + ".gltf", bad.dump()),
+              std::string("mesh 'm': glTF '") + key + "' is not an array");
+  }
+}
+
 // The mesh_fuzzer findings: an accessor's byteOffset 0 -> 5 in the cut-down hand made
 // assimp 5.2 copy past its buffer. The loader now refuses the file first.
 TEST(GltfBounds, TheRigLoaderRefusesTheFuzzFinding) {

@@ -1,5 +1,5 @@
 // handloop compare end to end: exit 0 without regressions, 1 with, 2 for bad input;
-// the markdown file; repeated runs for the tracker-time test.
+// the markdown file; repeated runs given as --base-run and --candidate-run.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -45,9 +45,13 @@ class CompareCommandTest : public ::testing::Test {
 TEST_F(CompareCommandTest, TheSameTrackerTwiceHasNoRegressions) {
   const fs::path a = Run("a"), b = Run("b"), c = Run("c");
   const fs::path markdown = dir_ / "comment.md";
+  // The runs' tracker times are wall-clock (a loaded CI machine made one x1.40
+  // slower), so the latency verdict is switched off here: this test is about the
+  // accuracy metrics and output hashes, which are deterministic. The latency test
+  // itself is covered on fixed timings in report_comparison_test.
   const Result result = RunHandloop("compare " + a.string() + " " + (b / "report.json").string() +
                                     " --base-run " + c.string() + " --candidate-run " + a.string() +
-                                    " --markdown " + markdown.string());
+                                    " --latency-min-effect 10 --markdown " + markdown.string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("compare: no regressions in 1 scenario"));
   const std::string text = ReadText(markdown);
