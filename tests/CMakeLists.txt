@@ -62,6 +62,14 @@ if(tracker_test_sources)
   handloop_add_unit_tests(tracker_test 5 COST 90)
 endif()
 
+# The AVX2 pair loops share no code with the rest of the program (simd_target.h).
+if(HANDLOOP_HAVE_AVX2_LOOPS)
+  add_test(NAME tracker_avx2_symbols COMMAND bash
+    ${CMAKE_CURRENT_SOURCE_DIR}/tracker/internal/similarity_pairs_avx2_test.sh
+    $<TARGET_FILE:handloop_tracker>)
+  set_tests_properties(tracker_avx2_symbols PROPERTIES LABELS unit)
+endif()
+
 # The real tracker behind the harness (tools/adapter), run in the closed loop.
 file(GLOB tools_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/adapter/*_test.cc)
 add_executable(tools_test ${tools_test_sources})

@@ -4,13 +4,16 @@
 #include <cmath>
 #include <cstring>
 
+#include "tracker/internal/simd_target.h"
 #include "tracker/internal/vec2.h"
+#if defined(__AVX__)
+#include "tracker/internal/vec4.h"
+#endif
 
-namespace handloop::tracker::internal {
+// Compiled once per instruction set (simd_target.h).
+namespace handloop::tracker::internal::HANDLOOP_SIMD_TARGET {
 namespace {
 
-// As in the pair loops: exps of exponents clamped here.
-constexpr double kMaxExponent = 700.0;
 // FillGaussianRow's recurrence runs only while every entry's exponent stays below
 // this, so that no entry or ratio of entries leaves the normal range.
 constexpr double kMaxRowExponent = 600.0;
@@ -19,8 +22,6 @@ constexpr double kMaxRowExponent = 600.0;
 constexpr int kRun = kGaussianRowPadding;
 // Rows this short take an exp per entry.
 constexpr int kShortRow = 8;
-
-inline void Store(double* p, Vec2 v) { std::memcpy(p, &v, sizeof(v)); }
 
 }  // namespace
 
@@ -50,7 +51,34 @@ void FillGaussianRow(double centre, double origin, double step, int first, int n
       }
     } else {
       const Vec2 ratio_step = ExpNonPositive(Broadcast(-ratio_exponent));
-      for (int k = begin; k < end; k += kRun) {
+      int k = begin;
+#if defined(__AVX__)
+      // Two runs at once, the loop below's operations on their lanes (k, k + 1) and
+      // (k + kRun, k + kRun + 1): the same bits, and two recurrences to overlap, as
+      // each is a chain of dependent multiplies.
+      const Vec4 max_exponent4 = Broadcast4(kMaxExponent);
+      const Vec4 ratio_step4 = Wide(ratio_step);
+      const auto distance4 = [&](Vec4 k) { return centre - (origin + step * (first + k)); };
+      for (; k + kRun < end; k += 2 * kRun) {
+        const double a0 = k, a1 = k + 1.0, b0 = k + kRun, b1 = k + kRun + 1.0;
+        const Vec4 pairs{a0, a1, b0, b1};
+        const Vec4 d0 = distance4(pairs), d2 = distance4(pairs + 2.0);
+        Vec4 g = ExpNonPositive(-Min(a * d0 * d0, max_exponent4));
+        const Vec4 g2 = ExpNonPositive(-Min(a * d2 * d2, max_exponent4));
+        Vec4 ratio = g2 / g;
+        double* const run_a = row + k;
+        double* const run_b = row + k + kRun;
+        Store(run_a, Low(g)), Store(run_b, High(g));
+        Store(run_a + 2, Low(g2)), Store(run_b + 2, High(g2));
+        g = g2;
+        for (int j = 4; j < kRun; j += 2) {
+          ratio *= ratio_step4;
+          g *= ratio;
+          Store(run_a + j, Low(g)), Store(run_b + j, High(g));
+        }
+      }
+#endif
+      for (; k < end; k += kRun) {
         const Vec2 pair{static_cast<double>(k), k + 1.0};
         const Vec2 d0 = distance(pair), d2 = distance(pair + 2.0);
         Vec2 g = ExpNonPositive(-Min(a * d0 * d0, max_exponent));
@@ -70,4 +98,4 @@ void FillGaussianRow(double centre, double origin, double step, int first, int n
   std::fill(row + std::max(begin, end), row + n, 0.0);
 }
 
-}  // namespace handloop::tracker::internal
+}  // namespace handloop::tracker::internal::HANDLOOP_SIMD_TARGET

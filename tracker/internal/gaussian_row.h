@@ -16,6 +16,14 @@ inline constexpr int kGaussianRowPadding = 32;
 void FillGaussianRow(double centre, double origin, double step, int first, int n, double a,
                      double reach, double* row);
 
+// The builds the function above picks from (simd_target.h).
+namespace baseline {
+void FillGaussianRow(double, double, double, int, int, double, double, double*);
+}
+namespace avx2 {
+void FillGaussianRow(double, double, double, int, int, double, double, double*);
+}
+
 }  // namespace handloop::tracker::internal
 
 #endif  // HANDLOOP_TRACKER_INTERNAL_GAUSSIAN_ROW_H_

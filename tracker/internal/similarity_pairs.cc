@@ -6,14 +6,15 @@
 
 #include "tracker/gaussian_overlap.h"
 #include "tracker/internal/gaussian_row.h"
+#include "tracker/internal/simd_target.h"
 #include "tracker/internal/vec2.h"
+#if defined(__AVX__)
+#include "tracker/internal/vec4.h"
+#endif
 
-namespace handloop::tracker::internal {
+// Compiled once per instruction set (simd_target.h).
+namespace handloop::tracker::internal::HANDLOOP_SIMD_TARGET {
 namespace {
-
-// Exponents are clamped here before exp: beyond it a pair adds < 1e-304 of a full
-// overlap (only reached with an infinite cutoff), and no lane overflows.
-constexpr double kMaxExponent = 700.0;
 
 // Slack on the reach so rounding never culls a pair the exponent test keeps.
 constexpr double kReachSlack = 1.0 + 1e-9;
@@ -22,12 +23,10 @@ constexpr double kReachSlack = 1.0 + 1e-9;
 // pair: by instruction counts on BM_TrackDepthOnly 5 is best (2: 5% more, always: 3%).
 constexpr double kTableEntriesPerCandidate = 5.0;
 
-inline void Store(double* p, Vec2 v) { std::memcpy(p, &v, sizeof(v)); }
-
 // Grows v to at least n entries, on the rare call that needs it.
 template <typename T>
 inline void Reserve(std::vector<T>* v, size_t n) {
-  if (v->size() < n) v->resize(2 * n + 64);
+  if (v->size() < n) ResizeWorkspace(v, 2 * n + 64);
 }
 
 // One model Gaussian's constants for the vectorized loops.
@@ -79,7 +78,14 @@ double* SpanExponents(const GaussianGrid& grid, const Span& span, const LinearMo
   const double* const y = grid.y();
   const double* const sqs = grid.sigma_squared();
   const int end = span.end;
-  for (int i = span.begin; i < end; i += 2, exps += 2) {
+  int i = span.begin;
+#if defined(__AVX__)
+  for (; kUniform && i + 3 < end; i += 4, exps += 4) {  // the loop below, four lanes a step
+    const Vec4 du = Wide(m.u) - Load4(x + i), dv = Wide(m.v) - Load4(y + i);
+    Store4(exps, Max((du * du + dv * dv) * Wide(minus_half_inv), Broadcast4(-kMaxExponent)));
+  }
+#endif
+  for (; i < end; i += 2, exps += 2) {
     const Vec2 du = m.u - Load(x + i), dv = m.v - Load(y + i);
     Vec2 minus_exponent;
     if constexpr (kUniform) {
@@ -234,6 +240,66 @@ inline void UniformPairStep(const GaussianGrid& grid, int i, const LinearModel& 
   }
 }
 
+#if defined(__AVX__)
+// Items i .. i + 3 of a span of a uniform level, in the AVX2 build: UniformPairStep's
+// operations on four lanes, then the halves added to the sums as its two steps (items
+// i, i + 1, then i + 2, i + 3) add them, so the sums have the baseline's bits.
+template <int kOptions, Exclusive kMode, bool kTables>
+inline void UniformPairStep4(const GaussianGrid& grid, int i, const LinearModel& m, Vec2 half_inv,
+                             Vec2 scale, const double* exps, const LatticeTables& t, UniformSums* s,
+                             double* explained, const double* slope) {
+  const Vec4 du = Wide(m.u) - Load4(grid.x() + i), dv = Wide(m.v) - Load4(grid.y() + i);
+  const Vec4 exponent = (du * du + dv * dv) * Wide(half_inv);
+  const Vec4 difference = Wide(m.model_depth) - Load4(grid.depth() + i);
+  const Vec4 distance = Abs(difference);
+  const Mask4 counted_pair = Less(distance, Wide(m.support)) & LessEqual(exponent, Wide(m.cutoff));
+  Mask4 ok = counted_pair;
+  if constexpr ((kOptions & UniformLoop::kLabels) != 0) {
+    ok &= Equal(Load4(grid.label() + i), Wide(m.model_label));
+  }
+  Vec4 overlap;
+  if constexpr (kTables) {
+    const int* column = grid.column() + i;
+    const int* row = grid.row() + i;
+    const auto at = [](const double* table, int index, int first) {
+      return table[static_cast<unsigned>(index - first)];
+    };
+    const Vec4 ex{
+        at(t.columns, column[0], t.first_column), at(t.columns, column[1], t.first_column),
+        at(t.columns, column[2], t.first_column), at(t.columns, column[3], t.first_column)};
+    const Vec4 ey{at(t.rows, row[0], t.first_row), at(t.rows, row[1], t.first_row),
+                  at(t.rows, row[2], t.first_row), at(t.rows, row[3], t.first_row)};
+    overlap = ex * ey;
+  } else {
+    overlap = Load4(exps);
+  }
+  if constexpr (kMode == Exclusive::kWeighted) overlap *= Load4(slope + i);
+  const Vec4 weighted = Select(ok, (1.0 - distance * Wide(m.inv_support)) * overlap);
+  if constexpr (kMode == Exclusive::kScatter) {
+    Store4(explained + i, Load4(explained + i) + Wide(scale) * weighted);
+  }
+  const auto add = [](Vec2* sum, Vec4 lanes) {
+    *sum += Low(lanes);
+    *sum += High(lanes);
+  };
+  add(&s->value, weighted);
+  s->pairs += Low(counted_pair);
+  s->pairs += High(counted_pair);
+  if constexpr ((kOptions & UniformLoop::kGradient) != 0) {
+    add(&s->du, weighted * du);
+    add(&s->dv, weighted * dv);
+    if constexpr ((kOptions & UniformLoop::kClamp) != 0) {
+      add(&s->exponent, weighted * Min(exponent, Broadcast4(kMaxExponent)));
+    } else {
+      add(&s->exponent, weighted * exponent);
+    }
+    const Vec4 counted = Select(ok, overlap);
+    add(&s->depth,
+        Select(Less(difference, Vec4{}), counted) - Select(Less(Vec4{}, difference), counted));
+  }
+}
+#endif
+
 template <int kOptions, Exclusive kMode, bool kTables>
 const double* UniformSpanPairs(const GaussianGrid& grid, const Span& span, const LinearModel& m,
                                Vec2 half_inv, Vec2 scale, const double* exps,
@@ -244,6 +310,12 @@ const double* UniformSpanPairs(const GaussianGrid& grid, const Span& span, const
   // pointer).
   constexpr int kExpsPerStep = kTables ? 0 : 2;
   int i = span.begin;
+#if defined(__AVX__)
+  for (; i + 3 < span.end; i += 4, exps += 2 * kExpsPerStep) {
+    UniformPairStep4<kOptions, kMode, kTables>(grid, i, m, half_inv, scale, exps, t, &s, explained,
+                                               slope);
+  }
+#endif
   for (; i + 1 < span.end; i += 2, exps += kExpsPerStep) {
     UniformPairStep<kOptions, kMode, kTables, false>(grid, i, m, half_inv, scale, exps, t, &s,
                                                      explained, slope);
@@ -349,17 +421,12 @@ PairSums SumLinearOptions(int options, Exclusive mode, const GaussianGrid& grid,
 
 }  // namespace
 
-Workspace& ThreadWorkspace() {
-  thread_local Workspace workspace;
-  return workspace;
-}
-
 void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, bool tables,
                    Workspace* w, Prepared* at, size_t level_end, int first_item) {
   const std::vector<GaussianGrid::Level>& levels = grid.levels();
   size_t spans = at->span_begin;
   if (w->levels.size() < at->level_begin + levels.size()) {
-    w->levels.resize(at->level_begin + levels.size());
+    ResizeWorkspace(&w->levels, at->level_begin + levels.size());
   }
   LevelQuery* const queries = w->levels.data() + at->level_begin;
   LinearModel m;  // only the centre and sigma^2 are used
@@ -443,7 +510,7 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
     q.columns = table;
     q.rows = table + columns + kGaussianRowPadding;
     table = q.rows + rows + kGaussianRowPadding;
-    if (w->tables.size() < table) w->tables.resize(2 * table + 256);
+    if (w->tables.size() < table) ResizeWorkspace(&w->tables, 2 * table + 256);
     FillGaussianRow(p.u, level.x0, level.step, q.first_column, columns, 0.5 * q.inv, reach,
                     w->tables.data() + q.columns);
     FillGaussianRow(p.v, level.y0, level.step, q.first_row, rows, 0.5 * q.inv, reach,
@@ -454,8 +521,11 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
   at->table_end = table;
   double* const exps = w->exps.data();
   const size_t exp_end = at->exp_end;
-  for (size_t k = at->exp_begin; k < exp_end; k += 2)
-    Store(exps + k, ExpNonPositive(Load(exps + k)));
+  size_t k = at->exp_begin;
+#if defined(__AVX__)
+  for (; k + 3 < exp_end; k += 4) Store4(exps + k, ExpNonPositive(Load4(exps + k)));
+#endif
+  for (; k < exp_end; k += 2) Store(exps + k, ExpNonPositive(Load(exps + k)));
 }
 
 PairSums SumLinear(const GaussianGrid& grid, double cutoff, const Projected& p,
@@ -481,7 +551,7 @@ double ImageSelfOverlap(const GaussianGrid& grid, double cutoff, int a, double* 
   const std::vector<GaussianGrid::Level>& levels = grid.levels();
   Prepared at;
   // No tables: each item's pairs are too few to pay for them.
-  PrepareLinear(grid, cutoff, p, false, &w, &at, grid.level_of(a) + 1, a + 1);
+  HANDLOOP_SIMD_TARGET::PrepareLinear(grid, cutoff, p, false, &w, &at, grid.level_of(a) + 1, a + 1);
   Vec2 sum{};
   const double* next = w.exps.data();
   for (size_t k = at.span_begin; k < at.span_end; ++k) {
@@ -509,4 +579,4 @@ double ImageSelfOverlap(const GaussianGrid& grid, double cutoff, int a, double* 
   return Overlap2d(sa, sa, 0.0) + 2.0 * Sum(sum);
 }
 
-}  // namespace handloop::tracker::internal
+}  // namespace handloop::tracker::internal::HANDLOOP_SIMD_TARGET

@@ -80,6 +80,12 @@ struct Workspace {
 
 Workspace& ThreadWorkspace();
 
+// Resizes a Workspace vector. Defined in the baseline build only, so that the AVX2
+// build of the pair loops emits no copy of std::vector's growth (simd_target.h).
+void ResizeWorkspace(std::vector<Span>* v, std::size_t size);
+void ResizeWorkspace(std::vector<double>* v, std::size_t size);
+void ResizeWorkspace(std::vector<LevelQuery>* v, std::size_t size);
+
 // Spans, per-level constants, exps and (with `tables`, on lattice levels) tables of
 // Gaussian p, stored in w from the offsets in *at (which gets their ends): only levels
 // below level_end, and in the last of them only items from first_item on.
@@ -108,6 +114,23 @@ PairSums GenericFactorPairs(const GaussianGrid& grid, double cutoff, const Proje
 // whose query of a finer level takes fewer, longer spans than the reverse. r, when not null, gets
 // each pair's D_ab added to r[a] and r[b] and D_aa to r[a]: over every a, r[a] = R_a = sum_b D_ab.
 double ImageSelfOverlap(const GaussianGrid& grid, double cutoff, int a, double* r);
+
+// The builds the functions above pick from (simd_target.h); GenericFactorPairs, not
+// vectorized, has one.
+#define HANDLOOP_PAIR_LOOPS_OF_ONE_BUILD                                                         \
+  void PrepareLinear(const GaussianGrid&, double, const Projected&, bool, Workspace*, Prepared*, \
+                     std::size_t, int);                                                          \
+  PairSums SumLinear(const GaussianGrid&, double, const Projected&,                              \
+                     const SimilarityFactor::LinearDepthForm&, double, bool, Exclusive,          \
+                     const Workspace&, const Prepared&, double*, const double*);                 \
+  double ImageSelfOverlap(const GaussianGrid&, double, int, double*);
+namespace baseline {
+HANDLOOP_PAIR_LOOPS_OF_ONE_BUILD
+}
+namespace avx2 {
+HANDLOOP_PAIR_LOOPS_OF_ONE_BUILD
+}
+#undef HANDLOOP_PAIR_LOOPS_OF_ONE_BUILD
 
 }  // namespace handloop::tracker::internal
 

@@ -16,12 +16,19 @@ using Mask2 = std::int64_t __attribute__((vector_size(16)));  // lanes all ones 
 
 inline Vec2 Broadcast(double value) { return Vec2{value, value}; }
 
+// Exponents are clamped here before ExpNonPositive: beyond it a pair adds < 1e-304 of a
+// full overlap (only reached with an infinite cutoff), and no lane overflows.
+inline constexpr double kMaxExponent = 700.0;
+
 // Unaligned load of p[0..1].
 inline Vec2 Load(const double* p) {
   Vec2 v;
   std::memcpy(&v, p, sizeof(v));
   return v;
 }
+
+// Unaligned store to p[0..1].
+inline void Store(double* p, Vec2 v) { std::memcpy(p, &v, sizeof(v)); }
 
 // Comparisons as lane masks, through an empty asm that hides that each lane is 0 or
 // -1: GCC 12 otherwise turns & of such masks, and Select, into scalar code (a cmov
