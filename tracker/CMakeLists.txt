@@ -4,16 +4,12 @@ file(GLOB tracker_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/internal/*.cc)
 file(GLOB tracker_headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
 
-# The AVX2 build of the pair loops (internal/simd_target.h), on x86-64: compiled on its
-# own (not in a unity batch) with its own flags; without FMA, so it rounds as the
-# baseline build does.
-include(CheckCXXCompilerFlag)
-check_cxx_compiler_flag("-mavx2 -mno-fma -ffp-contract=off" HANDLOOP_COMPILER_HAS_AVX2)
+# The AVX2 build of the pair loops (internal/simd_target.h), on x86-64 with GCC or
+# Clang: a target region in its own translation unit, not in a unity batch.
 set(avx2_loops ${CMAKE_CURRENT_SOURCE_DIR}/internal/similarity_pairs_avx2.cc)
-if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$" AND HANDLOOP_COMPILER_HAS_AVX2)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   set(HANDLOOP_HAVE_AVX2_LOOPS ON)
-  set_source_files_properties(${avx2_loops} PROPERTIES
-    COMPILE_OPTIONS "-mavx2;-mno-fma;-ffp-contract=off" SKIP_UNITY_BUILD_INCLUSION ON)
+  set_source_files_properties(${avx2_loops} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 else()
   set(HANDLOOP_HAVE_AVX2_LOOPS OFF)
   list(REMOVE_ITEM tracker_sources ${avx2_loops})

@@ -21,9 +21,7 @@
 
 namespace handloop::tracker {
 namespace internal {
-template <bool kVolume>
-struct BasicDepthView;
-using DepthView = BasicDepthView<true>;
+struct DepthView;
 }  // namespace internal
 
 inline constexpr int kForestLabels = 13;  // 0 = not hand, 1-12 the parts (DESIGN.md)

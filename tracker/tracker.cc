@@ -149,6 +149,15 @@ struct Tracker::State {
     result->timings.labelling_ms = MillisecondsSince(start);
   }
 
+  // What every frame's result reports, whatever happened: the pose's keypoints, the
+  // model's scales; the frame counted.
+  void Finish(TrackResult* result) {
+    result->has_pose = has_pose;
+    result->keypoints = ForwardKinematics(model.skeleton, result->pose).Keypoints();
+    result->hand_scales = scales;
+    ++frames;
+  }
+
   void AddCounters(TrackerCounters* counters) const {
     for (const std::vector<Energy>* set : {&energies, &guided_energies}) {
       for (const Energy& energy : *set) {
@@ -327,10 +336,7 @@ TrackResult Tracker::Track(const cv::Mat& depth, double timestamp_s) {
     s.bad_frames = 0;
     TrackResult result;
     result.pose = s.previous;
-    result.has_pose = s.has_pose;
-    result.keypoints = ForwardKinematics(s.model.skeleton, result.pose).Keypoints();
-    result.hand_scales = s.scales;
-    ++s.frames;
+    s.Finish(&result);
     return result;
   }
   const Clock::time_point start = Clock::now();
@@ -356,11 +362,8 @@ TrackResult Tracker::Track(const cv::Mat& depth, double timestamp_s) {
   s.FitHand(&result);
   s.AddCounters(&result.counters);
 
-  result.has_pose = s.has_pose;
   if (!result.pose.allFinite()) result.pose = Pose::Zero();  // never reached on finite input
-  result.keypoints = ForwardKinematics(s.model.skeleton, result.pose).Keypoints();
-  result.hand_scales = s.scales;
-  ++s.frames;
+  s.Finish(&result);
   result.timings.total_ms = MillisecondsSince(start);
   return result;
 }

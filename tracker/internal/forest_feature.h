@@ -14,21 +14,18 @@
 namespace handloop::tracker::internal {
 
 // A CV_16UC1 depth image (mm) seen through the working volume [min_mm, max_mm]: a
-// pixel outside the image, without a measurement or outside the volume reads
-// `background`. Without kVolume the image is taken as cleaned already (every such pixel
-// holds `background`, DecisionForest's batch calls make one a frame) and only the image
-// bounds are checked: the same responses with two comparisons fewer a probe.
-template <bool kVolume>
-struct BasicDepthView {
+// pixel outside the image or outside the volume reads `background`, one without a
+// measurement (0) reads `hole`.
+struct DepthView {
   const std::uint16_t* data = nullptr;
   std::ptrdiff_t step = 0;  // elements per row
   int cols = 0, rows = 0;
   float min_mm = 0, max_mm = 0, background = 0;
   float hole = 0;  // what a pixel without a measurement (0) in the image reads
 
-  BasicDepthView(const cv::Mat& depth, float min, float max, float bg)
-      : BasicDepthView(depth, min, max, bg, bg) {}
-  BasicDepthView(const cv::Mat& depth, float min, float max, float bg, float no_measurement)
+  DepthView(const cv::Mat& depth, float min, float max, float bg)
+      : DepthView(depth, min, max, bg, bg) {}
+  DepthView(const cv::Mat& depth, float min, float max, float bg, float no_measurement)
       : data(depth.ptr<std::uint16_t>()),
         step(static_cast<std::ptrdiff_t>(depth.step1())),
         cols(depth.cols),
@@ -54,8 +51,7 @@ struct BasicDepthView {
       return background;
     }
     const float z = data[y * step + x];
-    if constexpr (kVolume) return z == 0 ? hole : z < min_mm || z > max_mm ? background : z;
-    return z;
+    return z == 0 ? hole : z < min_mm || z > max_mm ? background : z;
   }
 
   // Rounds to the nearest pixel, halves away from zero: trunc(t + copysign(0.5, t)) in
@@ -81,9 +77,6 @@ struct BasicDepthView {
     return a - b;
   }
 };
-
-using DepthView = BasicDepthView<true>;
-using CleanDepthView = BasicDepthView<false>;
 
 }  // namespace handloop::tracker::internal
 

@@ -6,7 +6,7 @@
 
 #include "tracker/internal/simd_target.h"
 #include "tracker/internal/vec2.h"
-#if defined(__AVX__)
+#if HANDLOOP_SIMD_AVX2
 #include "tracker/internal/vec4.h"
 #endif
 
@@ -52,7 +52,7 @@ void FillGaussianRow(double centre, double origin, double step, int first, int n
     } else {
       const Vec2 ratio_step = ExpNonPositive(Broadcast(-ratio_exponent));
       int k = begin;
-#if defined(__AVX__)
+#if HANDLOOP_SIMD_AVX2
       // Two runs at once, the loop below's operations on their lanes (k, k + 1) and
       // (k + kRun, k + kRun + 1): the same bits, and two recurrences to overlap, as
       // each is a chain of dependent multiplies.

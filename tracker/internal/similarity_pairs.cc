@@ -8,7 +8,7 @@
 #include "tracker/internal/gaussian_row.h"
 #include "tracker/internal/simd_target.h"
 #include "tracker/internal/vec2.h"
-#if defined(__AVX__)
+#if HANDLOOP_SIMD_AVX2
 #include "tracker/internal/vec4.h"
 #endif
 
@@ -79,7 +79,7 @@ double* SpanExponents(const GaussianGrid& grid, const Span& span, const LinearMo
   const double* const sqs = grid.sigma_squared();
   const int end = span.end;
   int i = span.begin;
-#if defined(__AVX__)
+#if HANDLOOP_SIMD_AVX2
   for (; kUniform && i + 3 < end; i += 4, exps += 4) {  // the loop below, four lanes a step
     const Vec4 du = Wide(m.u) - Load4(x + i), dv = Wide(m.v) - Load4(y + i);
     Store4(exps, Max((du * du + dv * dv) * Wide(minus_half_inv), Broadcast4(-kMaxExponent)));
@@ -240,7 +240,7 @@ inline void UniformPairStep(const GaussianGrid& grid, int i, const LinearModel& 
   }
 }
 
-#if defined(__AVX__)
+#if HANDLOOP_SIMD_AVX2
 // Items i .. i + 3 of a span of a uniform level, in the AVX2 build: UniformPairStep's
 // operations on four lanes, then the halves added to the sums as its two steps (items
 // i, i + 1, then i + 2, i + 3) add them, so the sums have the baseline's bits.
@@ -310,7 +310,7 @@ const double* UniformSpanPairs(const GaussianGrid& grid, const Span& span, const
   // pointer).
   constexpr int kExpsPerStep = kTables ? 0 : 2;
   int i = span.begin;
-#if defined(__AVX__)
+#if HANDLOOP_SIMD_AVX2
   for (; i + 3 < span.end; i += 4, exps += 2 * kExpsPerStep) {
     UniformPairStep4<kOptions, kMode, kTables>(grid, i, m, half_inv, scale, exps, t, &s, explained,
                                                slope);
@@ -522,7 +522,7 @@ void PrepareLinear(const GaussianGrid& grid, double cutoff, const Projected& p, 
   double* const exps = w->exps.data();
   const size_t exp_end = at->exp_end;
   size_t k = at->exp_begin;
-#if defined(__AVX__)
+#if HANDLOOP_SIMD_AVX2
   for (; k + 3 < exp_end; k += 4) Store4(exps + k, ExpNonPositive(Load4(exps + k)));
 #endif
   for (; k < exp_end; k += 2) Store(exps + k, ExpNonPositive(Load(exps + k)));

@@ -2,13 +2,9 @@
 // loops (simd_target.h): they take four items a step where the baseline takes two.
 // Every operation is the Vec2 one (vec2.h) lane by lane, so each lane's result has the
 // same bits; the loops then add the two halves to their Vec2 sums in the baseline's
-// order. Only for translation units compiled with AVX.
+// order. Only for similarity_pairs_avx2.cc's region of target("avx2") functions.
 #ifndef HANDLOOP_TRACKER_INTERNAL_VEC4_H_
 #define HANDLOOP_TRACKER_INTERNAL_VEC4_H_
-
-#if !defined(__AVX__)
-#error "vec4.h is for the AVX2 build of the pair loops only"
-#endif
 
 #include <cstdint>
 #include <cstring>
