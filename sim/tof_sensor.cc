@@ -6,6 +6,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/internal/render_threads.h"
@@ -67,6 +68,7 @@ class TimeOfFlightSensor::Impl {
  private:
   // Per render thread, reused across frames.
   struct WorkerState {
+    internal::EdgeMarker edges;  // over this exposure's ideal render
     std::vector<std::uint8_t> edge_row;
     std::vector<int> edge_x;
     std::vector<float> points;
@@ -229,7 +231,10 @@ void TimeOfFlightSensor::Impl::FinishFrame(double timestamp, SensorFrame* frame)
 
 void TimeOfFlightSensor::Impl::RunStage(Stage stage) {
   stage_ = stage;
-  for (WorkerState& worker : workers_) worker.stats = SensorStats{};
+  for (WorkerState& worker : workers_) {
+    worker.stats = SensorStats{};
+    if (stage == Stage::kExposure) worker.edges.Reset(&ideal_->depth_mm, &ideal_->object_ids);
+  }
   if (pool_) {
     pool_->Run();
   } else {
@@ -300,29 +305,10 @@ void TimeOfFlightSensor::Impl::ExposeRow(int y, WorkerState* state) {
   }
 }
 
-namespace {
-
-// True when rows y - 1 .. y + 1 (those in the image) hit nothing: depth and object
-// id all zero, so no pixel of row y can be on an edge (MarkEdgePixels would mark none).
-bool NothingAround(const RenderedFrame& ideal, int y) {
-  for (int row = std::max(0, y - 1); row <= std::min(ideal.depth_mm.rows - 1, y + 1); ++row) {
-    const auto* depth = ideal.depth_mm.ptr<std::uint32_t>(row);  // float bits: 0 is +0.f
-    const std::uint8_t* ids = ideal.object_ids.ptr<std::uint8_t>(row);
-    std::uint32_t any = 0;
-    for (int x = 0; x < ideal.depth_mm.cols; ++x) any |= depth[x] | ids[x];
-    if (any != 0) return false;
-  }
-  return true;
-}
-
-}  // namespace
-
 void TimeOfFlightSensor::Impl::MixEdgeRow(int y, WorkerState* state) {
   const int width = intrinsics_.width;
-  if (NothingAround(*ideal_, y)) return;
-  const int marked = internal::MarkEdgePixels(ideal_->depth_mm, ideal_->object_ids, y,
-                                              static_cast<float>(parameters_.edge_depth_step_mm),
-                                              state->edge_row.data());
+  const int marked = state->edges.MarkRow(y, static_cast<float>(parameters_.edge_depth_step_mm),
+                                          state->edge_row.data());
   if (marked == 0) return;
   const int n = parameters_.supersample;
   const int rays_per_pixel = n * n;
@@ -396,15 +382,15 @@ void TimeOfFlightSensor::Impl::FinishRow(int y, WorkerState* state) {
   const SensorParameters& p = parameters_;
   float* measured_z = state->measured_z.data();
   float* measured_amplitude = state->measured_amplitude.data();
-  std::copy(z, z + width, measured_z);
-  std::copy(amplitude, amplitude + width, measured_amplitude);
   // A pixel without a return reads out as "no return" whatever its noise, so noise is
-  // drawn only over [begin, end), the row's span of returns (every pixel's draw is
-  // its own: the same bits as drawing the whole row).
+  // drawn and read out only over [begin, end), the row's span of returns (every
+  // pixel's draw is its own: the same bits as drawing the whole row).
   const auto returned = [z, amplitude](int x) { return amplitude[x] > 0.f && z[x] > 0.f; };
   int begin = 0, end = width;
   while (begin < end && !returned(begin)) ++begin;
   while (end > begin && !returned(end - 1)) --end;
+  std::copy(z + begin, z + end, measured_z + begin);
+  std::copy(amplitude + begin, amplitude + end, measured_amplitude + begin);
   if (Noisy() && begin < end) {
     // One draw serves four pixels: 16 bits each of depth and amplitude noise. The
     // table lookups come first, so the arithmetic after them vectorizes.
@@ -438,9 +424,18 @@ void TimeOfFlightSensor::Impl::FinishRow(int y, WorkerState* state) {
   rules.saturated_code = p.depthsense_codes ? kDepthSenseSaturated : 0;
   std::uint16_t* depth_out = output_->depth.ptr<std::uint16_t>(y);
   std::uint8_t* status_out = output_->status.ptr<std::uint8_t>(y);
-  internal::ReadOutRow(rules, z, amplitude, measured_z, measured_amplitude, width, depth_out,
-                       output_->amplitude.ptr<float>(y), status_out);
-  if (burst_ && std::abs(y - burst_y_) <= p.invalid_burst_radius_px) {
+  float* amplitude_out = output_->amplitude.ptr<float>(y);
+  internal::ReadOutRow(rules, z + begin, amplitude + begin, measured_z + begin,
+                       measured_amplitude + begin, end - begin, depth_out + begin,
+                       amplitude_out + begin, status_out + begin);
+  // What ReadOutRow gives a pixel without a return.
+  for (const auto& [from, to] : {std::pair{0, begin}, std::pair{end, width}}) {
+    std::fill(depth_out + from, depth_out + to, rules.low_confidence_code);
+    std::fill(amplitude_out + from, amplitude_out + to, 0.f);
+    std::fill(status_out + from, status_out + to, kPixelNoReturn);
+  }
+  const bool burst_row = burst_ && std::abs(y - burst_y_) <= p.invalid_burst_radius_px;
+  if (burst_row) {
     const double radius_squared = p.invalid_burst_radius_px * p.invalid_burst_radius_px;
     for (int x = 0; x < width; ++x) {
       const double dx = x - burst_x_, dy = y - burst_y_;
@@ -450,12 +445,15 @@ void TimeOfFlightSensor::Impl::FinishRow(int y, WorkerState* state) {
     }
   }
   // One counting pass per status: a histogram's increments would chain through memory.
-  const auto count = [status_out, width](std::uint8_t status) {
-    return static_cast<std::int64_t>(std::count(status_out, status_out + width, status));
+  // Outside [begin, end) every pixel is "no return", unless a burst covers it.
+  const int count_begin = burst_row ? 0 : begin, count_end = burst_row ? width : end;
+  const auto count = [status_out, count_begin, count_end](std::uint8_t status) {
+    return static_cast<std::int64_t>(
+        std::count(status_out + count_begin, status_out + count_end, status));
   };
   SensorStats& stats = state->stats;
   stats.valid += count(kPixelValid);
-  stats.no_return += count(kPixelNoReturn);
+  stats.no_return += count(kPixelNoReturn) + (width - (count_end - count_begin));
   stats.low_confidence += count(kPixelLowConfidence);
   stats.saturated += count(kPixelSaturated);
   stats.out_of_range += count(kPixelOutOfRange);

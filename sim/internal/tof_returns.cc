@@ -26,15 +26,51 @@ void DepthKeys(const float* depth, const std::uint8_t* ids, int width, std::int3
   }
 }
 
-// ORs into edge_row a 1 where key x of one row and key x + dx of another differ by
-// more than the threshold.
-void MarkDifferences(const std::int32_t* keys, const std::int32_t* other, int dx, int width,
-                     std::int32_t threshold, std::uint8_t* edge_row) {
-  const int begin = std::max(0, -dx), end = std::min(width, width - dx);
-  for (int x = begin; x < end; ++x) {
-    const std::int32_t difference = keys[x] - other[x + dx];
-    edge_row[x] |= static_cast<std::uint8_t>((difference > threshold) | (difference < -threshold));
+// 1 where key of row y differs from a neighbour's by more than the threshold.
+std::uint8_t Differs(std::int32_t key, std::int32_t other, std::int32_t threshold) {
+  const std::int32_t difference = key - other;
+  return static_cast<std::uint8_t>((difference > threshold) | (difference < -threshold));
+}
+
+// Marks row y from the keys of rows y - 1 .. y + 1 (null outside the image) over
+// [begin, end); edge_row is zero outside it.
+int MarkFromKeys(const std::int32_t* const rows[3], int width, int begin, int end, float step_mm,
+                 std::uint8_t* edge_row) {
+  const std::int32_t threshold = static_cast<std::int32_t>(step_mm * kKeyUnitsPerMm);
+  std::fill(edge_row, edge_row + width, std::uint8_t{0});
+  // A row outside the image compares as row y itself: that adds only row y's own
+  // horizontal comparisons (and one of a key with itself), so no marks.
+  const std::int32_t* row = rows[1];
+  const std::int32_t* above = rows[0] != nullptr ? rows[0] : row;
+  const std::int32_t* below = rows[2] != nullptr ? rows[2] : row;
+  const auto mark_one = [&](int x) {  // with the image's left and right bounds
+    std::uint8_t marked = 0;
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (x + dx < 0 || x + dx >= width) continue;
+      marked |= Differs(row[x], row[x + dx], threshold) |
+                Differs(row[x], above[x + dx], threshold) |
+                Differs(row[x], below[x + dx], threshold);
+    }
+    edge_row[x] = marked;
+  };
+  // One pass over the interior, all eight neighbours at once (this vectorizes).
+  const int inner_begin = std::max(begin, 1), inner_end = std::min(end, width - 1);
+  if (begin < inner_begin) mark_one(begin);
+  int marked = 0;
+  for (int x = inner_begin; x < inner_end; ++x) {
+    const std::int32_t key = row[x];
+    const std::uint8_t edge =
+        Differs(key, row[x - 1], threshold) | Differs(key, row[x + 1], threshold) |
+        Differs(key, above[x - 1], threshold) | Differs(key, above[x], threshold) |
+        Differs(key, above[x + 1], threshold) | Differs(key, below[x - 1], threshold) |
+        Differs(key, below[x], threshold) | Differs(key, below[x + 1], threshold);
+    edge_row[x] = edge;
+    marked += edge;
   }
+  if (inner_end < end && inner_end >= inner_begin) mark_one(inner_end);
+  if (begin < inner_begin) marked += edge_row[begin];
+  if (inner_end < end && inner_end >= inner_begin) marked += edge_row[inner_end];
+  return marked;
 }
 
 }  // namespace
@@ -106,25 +142,60 @@ int MarkEdgePixels(const cv::Mat& depth_mm, const cv::Mat& object_ids, int y, fl
   const int width = depth_mm.cols;
   thread_local std::vector<std::int32_t> keys;
   keys.resize(3 * static_cast<size_t>(width));
-  std::int32_t* rows[3] = {nullptr, keys.data() + width, nullptr};
+  const std::int32_t* rows[3] = {nullptr, keys.data() + width, nullptr};
   for (int k = 0; k < 3; ++k) {
     const int row = y - 1 + k;
     if (row < 0 || row >= depth_mm.rows) continue;
-    rows[k] = keys.data() + static_cast<size_t>(k) * width;
-    DepthKeys(depth_mm.ptr<float>(row), object_ids.ptr<std::uint8_t>(row), width, rows[k]);
+    std::int32_t* row_keys = keys.data() + static_cast<size_t>(k) * width;
+    DepthKeys(depth_mm.ptr<float>(row), object_ids.ptr<std::uint8_t>(row), width, row_keys);
+    rows[k] = row_keys;
   }
-  const std::int32_t threshold = static_cast<std::int32_t>(step_mm * kKeyUnitsPerMm);
-  std::fill(edge_row, edge_row + width, std::uint8_t{0});
-  MarkDifferences(rows[1], rows[1], -1, width, threshold, edge_row);
-  MarkDifferences(rows[1], rows[1], 1, width, threshold, edge_row);
-  for (int k : {0, 2}) {
-    if (rows[k] == nullptr) continue;
-    for (int dx = -1; dx <= 1; ++dx)
-      MarkDifferences(rows[1], rows[k], dx, width, threshold, edge_row);
+  return MarkFromKeys(rows, width, 0, width, step_mm, edge_row);
+}
+
+void EdgeMarker::Reset(const cv::Mat* depth_mm, const cv::Mat* object_ids) {
+  depth_mm_ = depth_mm;
+  object_ids_ = object_ids;
+  for (KeyRow& row : rows_) row.y = -1;
+}
+
+const EdgeMarker::KeyRow& EdgeMarker::Keys(int y) {
+  KeyRow& row = rows_[y % 3];
+  if (row.y == y) return row;
+  const int width = depth_mm_->cols;
+  row.y = y;
+  row.keys.resize(width);
+  std::int32_t* keys = row.keys.data();
+  DepthKeys(depth_mm_->ptr<float>(y), object_ids_->ptr<std::uint8_t>(y), width, keys);
+  int x0 = 0, x1 = width;
+  while (x0 < x1 && keys[x0] == 0) ++x0;
+  while (x1 > x0 && keys[x1 - 1] == 0) --x1;
+  row.x0 = x0;
+  row.x1 = x1;
+  return row;
+}
+
+int EdgeMarker::MarkRow(int y, float step_mm, std::uint8_t* edge_row) {
+  const int width = depth_mm_->cols;
+  const std::int32_t* rows[3] = {nullptr, nullptr, nullptr};
+  int begin = width, end = 0;  // the union of the rows' non-zero spans
+  for (int k = 0; k < 3; ++k) {
+    const int row = y - 1 + k;
+    if (row < 0 || row >= depth_mm_->rows) continue;
+    const KeyRow& keys = Keys(row);
+    rows[k] = keys.keys.data();
+    if (keys.x0 < keys.x1) {
+      begin = std::min(begin, keys.x0);
+      end = std::max(end, keys.x1);
+    }
   }
-  int marked = 0;
-  for (int x = 0; x < width; ++x) marked += edge_row[x];
-  return marked;
+  if (begin >= end) {
+    std::fill(edge_row, edge_row + width, std::uint8_t{0});
+    return 0;
+  }
+  // Beyond one pixel of the span every key in reach is zero: no differences.
+  return MarkFromKeys(rows, width, std::max(0, begin - 1), std::min(width, end + 1), step_mm,
+                      edge_row);
 }
 
 }  // namespace handloop::sim::internal

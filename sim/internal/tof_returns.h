@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "sim/camera.h"
 #include "sim/render.h"
@@ -68,6 +69,29 @@ void FootprintPoints(int x, int y, int n, double footprint_px, double shift_x, d
 // depth_mm is CV_32F (0 = miss), object_ids CV_8U. Returns the number marked.
 int MarkEdgePixels(const cv::Mat& depth_mm, const cv::Mat& object_ids, int y, float step_mm,
                    std::uint8_t* edge_row);
+
+// MarkEdgePixels over the rows of one render, each row's keys computed once (not
+// once per neighbouring row) and compared only where some key of the three rows
+// is non-zero: a pixel whose 3 x 3 neighbourhood is all misses is never an edge.
+class EdgeMarker {
+ public:
+  // A new render: forgets the keys of the last one.
+  void Reset(const cv::Mat* depth_mm, const cv::Mat* object_ids);
+  // As MarkEdgePixels(*depth_mm, *object_ids, y, step_mm, edge_row).
+  int MarkRow(int y, float step_mm, std::uint8_t* edge_row);
+
+ private:
+  struct KeyRow {
+    int y = -1;
+    int x0 = 0, x1 = 0;  // the non-zero keys lie in [x0, x1)
+    std::vector<std::int32_t> keys;
+  };
+  const KeyRow& Keys(int y);
+
+  const cv::Mat* depth_mm_ = nullptr;
+  const cv::Mat* object_ids_ = nullptr;
+  std::array<KeyRow, 3> rows_;  // row y in slot y % 3: rows y - 1 .. y + 1 never collide
+};
 
 }  // namespace handloop::sim::internal
 
