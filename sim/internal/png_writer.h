@@ -16,8 +16,15 @@
 namespace handloop::sim::internal {
 
 // image: CV_8UC1, CV_16UC1 (grey) or CV_8UC3 (colour in OpenCV's blue-green-red
-// order). Throws InputError for another type or if libpng fails.
+// order). Throws InputError for another type or if libpng fails. At level 0 a grey
+// image's bytes are written without libpng, exactly as libpng writes them (their
+// layout depends on the image's size alone; png_writer.cc).
 std::string EncodePng(const cv::Mat& image, int compression_level);
+// The same into *png, reusing its memory (the dataset writer's buffers, item after item).
+void EncodePng(const cv::Mat& image, int compression_level, std::string* png);
+
+// Always through libpng: the reference for level 0's direct writer.
+std::string EncodePngThroughLibpng(const cv::Mat& image, int compression_level);
 
 }  // namespace handloop::sim::internal
 

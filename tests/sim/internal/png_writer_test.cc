@@ -34,6 +34,30 @@ TEST(PngWriterTest, EveryLevelDecodesToTheSameImage) {
   EXPECT_GT(EncodePng(depth, 0).size(), depth.total() * 2);  // stored, not compressed
 }
 
+// Level 0's direct writer must give libpng's bytes: random pixels with zero runs of
+// every length (the checksums' shortcuts), at sizes that split rows across deflate
+// blocks and IDAT chunks differently.
+TEST(PngWriterTest, StoredGreyImagesAreLibpngsBytes) {
+  cv::RNG rng(7);
+  for (const cv::Size size : {cv::Size(1, 1), cv::Size(320, 240), cv::Size(7, 300),
+                              cv::Size(1000, 90), cv::Size(33000, 3), cv::Size(64, 64)}) {
+    for (const int type : {CV_8UC1, CV_16UC1}) {
+      cv::Mat image(size, type);
+      rng.fill(image, cv::RNG::UNIFORM, 0, type == CV_8UC1 ? 256 : 65536);
+      for (int run = 0; run < 50; ++run) {
+        const int y = rng.uniform(0, size.height);
+        const int x = rng.uniform(0, size.width);
+        const int length = rng.uniform(1, std::max(2, size.width * size.height / 4));
+        const int end = std::min(static_cast<int>(image.total()), y * size.width + x + length);
+        image.reshape(1, 1).colRange(y * size.width + x, end).setTo(0);
+      }
+      EXPECT_EQ(EncodePng(image, 0), EncodePngThroughLibpng(image, 0)) << size << " " << type;
+      const cv::Mat zeros = cv::Mat::zeros(size, type);
+      EXPECT_EQ(EncodePng(zeros, 0), EncodePngThroughLibpng(zeros, 0)) << size << " " << type;
+    }
+  }
+}
+
 TEST(PngWriterTest, ColourImagesDecodeInOpenCvOrder) {
   cv::Mat image(5, 7, CV_8UC3);
   cv::randu(image, 0, 255);
