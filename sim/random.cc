@@ -1,6 +1,7 @@
 #include "sim/random.h"
 
 #include <Random123/philox.h>
+#include <immintrin.h>
 
 #include <cmath>
 #include <vector>
@@ -18,12 +19,81 @@ std::array<std::uint32_t, 4> RandomBits(std::uint64_t seed, RandomStream stream,
   return {bits[0], bits[1], bits[2], bits[3]};
 }
 
+namespace {
+
+// 32 x 32 -> 64-bit products of eight lanes: the low and high halves.
+__attribute__((target("avx2"))) inline void MulHiLo8(__m256i a, __m256i m, __m256i* lo,
+                                                     __m256i* hi) {
+  const __m256i low_mask = _mm256_set1_epi64x(0xFFFFFFFFLL);
+  const __m256i even = _mm256_mul_epu32(a, m);
+  const __m256i odd = _mm256_mul_epu32(_mm256_srli_epi64(a, 32), m);
+  *lo = _mm256_or_si256(_mm256_and_si256(even, low_mask), _mm256_slli_epi64(odd, 32));
+  *hi = _mm256_or_si256(_mm256_srli_epi64(even, 32), _mm256_andnot_si256(low_mask, odd));
+}
+
+// Philox4x32-10 (Random123's philox.h) of the eight counters (index + lane, c1, c2,
+// 0), lanes 0 .. 7, in AVX2: words out[4 * lane + k].
+__attribute__((target("avx2"))) void Philox8Lanes(std::uint32_t index, std::uint32_t c1_word,
+                                                  std::uint32_t c2_word, std::uint32_t key0,
+                                                  std::uint32_t key1, std::uint32_t* out) {
+  const __m256i m0 = _mm256_set1_epi32(static_cast<int>(PHILOX_M4x32_0));
+  const __m256i m1 = _mm256_set1_epi32(static_cast<int>(PHILOX_M4x32_1));
+  __m256i c0 = _mm256_add_epi32(_mm256_set1_epi32(static_cast<int>(index)),
+                                _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7));
+  __m256i c1 = _mm256_set1_epi32(static_cast<int>(c1_word));
+  __m256i c2 = _mm256_set1_epi32(static_cast<int>(c2_word));
+  __m256i c3 = _mm256_setzero_si256();
+  for (int round = 0; round < 10; ++round) {
+    __m256i lo0, hi0, lo1, hi1;
+    MulHiLo8(c0, m0, &lo0, &hi0);
+    MulHiLo8(c2, m1, &lo1, &hi1);
+    c0 = _mm256_xor_si256(_mm256_xor_si256(hi1, c1), _mm256_set1_epi32(static_cast<int>(key0)));
+    c1 = lo1;
+    c2 = _mm256_xor_si256(_mm256_xor_si256(hi0, c3), _mm256_set1_epi32(static_cast<int>(key1)));
+    c3 = lo0;
+    key0 += PHILOX_W32_0;
+    key1 += PHILOX_W32_1;
+  }
+  // Per 128-bit half, four lanes of four words to four draws of four words.
+  const __m256i t0 = _mm256_unpacklo_epi32(c0, c1), t1 = _mm256_unpacklo_epi32(c2, c3);
+  const __m256i t2 = _mm256_unpackhi_epi32(c0, c1), t3 = _mm256_unpackhi_epi32(c2, c3);
+  const __m256i d0 = _mm256_unpacklo_epi64(t0, t1);  // draws 0 and 4
+  const __m256i d1 = _mm256_unpackhi_epi64(t0, t1);  // 1 and 5
+  const __m256i d2 = _mm256_unpacklo_epi64(t2, t3);  // 2 and 6
+  const __m256i d3 = _mm256_unpackhi_epi64(t2, t3);  // 3 and 7
+  auto* words = reinterpret_cast<__m256i*>(out);
+  _mm256_storeu_si256(words + 0, _mm256_permute2x128_si256(d0, d1, 0x20));
+  _mm256_storeu_si256(words + 1, _mm256_permute2x128_si256(d2, d3, 0x20));
+  _mm256_storeu_si256(words + 2, _mm256_permute2x128_si256(d0, d1, 0x31));
+  _mm256_storeu_si256(words + 3, _mm256_permute2x128_si256(d2, d3, 0x31));
+}
+
+bool HasAvx2() {
+  static const bool has = [] {
+    __builtin_cpu_init();  // in case this runs before libgcc's own initialization
+    return __builtin_cpu_supports("avx2") != 0;
+  }();
+  return has;
+}
+
+}  // namespace
+
 void RandomBitsRun(std::uint64_t seed, RandomStream stream, std::uint32_t frame,
                    std::uint32_t first_index, int count, std::uint32_t* words) {
-  const r123::Philox4x32::key_type key = {
-      {static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32)}};
+  const std::uint32_t key0 = static_cast<std::uint32_t>(seed);
+  const std::uint32_t key1 = static_cast<std::uint32_t>(seed >> 32);
+  // Eight draws at a time in AVX2 where the CPU has it: the scalar rounds' bits
+  // (integer arithmetic, the index wrapping alike).
+  int i = 0;
+  if (HasAvx2()) {
+    for (; i + 8 <= count; i += 8) {
+      Philox8Lanes(first_index + static_cast<std::uint32_t>(i), frame,
+                   static_cast<std::uint32_t>(stream), key0, key1, words + 4 * i);
+    }
+  }
+  const r123::Philox4x32::key_type key = {{key0, key1}};
   const r123::Philox4x32 philox;
-  for (int i = 0; i < count; ++i) {
+  for (; i < count; ++i) {
     const r123::Philox4x32::ctr_type counter = {{first_index + static_cast<std::uint32_t>(i), frame,
                                                  static_cast<std::uint32_t>(stream), 0}};
     const r123::Philox4x32::ctr_type bits = philox(counter, key);

@@ -34,11 +34,17 @@ TEST(RandomBitsTest, MatchesPhilox4x32Reference) {
 }
 
 TEST(RandomBitsTest, RunsGiveTheSameBitsAsSingleDraws) {
-  std::vector<std::uint32_t> words(4 * 37);
-  RandomBitsRun(99, RandomStream::kSensorDepthNoise, 5, 1000, 37, words.data());
-  for (int i = 0; i < 37; ++i) {
-    const auto single = RandomBits(99, RandomStream::kSensorDepthNoise, 5, 1000 + i);
-    for (int k = 0; k < 4; ++k) EXPECT_EQ(words[4 * i + k], single[k]) << i;
+  // Runs of every length around the vector width, one wrapping the 32-bit index.
+  for (const std::uint32_t first : {1000u, 0xFFFFFFF0u}) {
+    for (int count = 0; count <= 37; ++count) {
+      std::vector<std::uint32_t> words(4 * count);
+      RandomBitsRun(0x123456789ULL, RandomStream::kSensorDepthNoise, 5, first, count, words.data());
+      for (int i = 0; i < count; ++i) {
+        const auto single = RandomBits(0x123456789ULL, RandomStream::kSensorDepthNoise, 5,
+                                       first + static_cast<std::uint32_t>(i));
+        for (int k = 0; k < 4; ++k) EXPECT_EQ(words[4 * i + k], single[k]) << first << " " << i;
+      }
+    }
   }
 }
 
