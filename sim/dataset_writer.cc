@@ -4,9 +4,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -38,11 +38,20 @@ std::string Checksum(const std::string& bytes) { return internal::DatasetChecksu
 void WriteAtomically(const fs::path& path, const std::string& bytes) {
   const fs::path partial = path.parent_path() / ("." + path.filename().string() + ".partial-" +
                                                  std::to_string(getpid()));
-  {
-    std::ofstream out(partial, std::ios::binary);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) throw InputError("cannot write " + partial.string());
+  // POSIX calls rather than an ofstream: the same system calls without its setup.
+  const int file = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
+  if (file < 0) throw InputError("cannot write " + partial.string());
+  size_t written = 0;
+  while (written < bytes.size()) {
+    const ssize_t n = ::write(file, bytes.data() + written, bytes.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    written += static_cast<size_t>(n);
+  }
+  if (::close(file) != 0 || written != bytes.size()) {
+    std::error_code ignored;
+    fs::remove(partial, ignored);
+    throw InputError("cannot write " + partial.string());
   }
   std::error_code error;
   fs::rename(partial, path, error);
@@ -197,14 +206,15 @@ DatasetJobResult RunDatasetJob(const DatasetGenerator& generator, const DatasetJ
   auto work = [&] {
     DatasetGenerator::Worker worker = generator.MakeWorker();
     DatasetItem item;
+    std::string depth, labels;  // PNG bytes, their memory reused from item to item
     while (!stop) {
       const size_t slot = next++;
       if (slot >= todo.size()) return;
       try {
         worker.Make(todo[slot], &item);
         const std::string name = ItemName(item.index);
-        const std::string depth = internal::EncodePng(item.depth, job.png_compression);
-        const std::string labels = internal::EncodePng(item.labels, job.png_compression);
+        internal::EncodePng(item.depth, job.png_compression, &depth);
+        internal::EncodePng(item.labels, job.png_compression, &labels);
         const std::string annotation = AnnotationJson(config, sensor, item).dump() + "\n";
         WriteAtomically(job.out / "depth" / (name + ".png"), depth);
         WriteAtomically(job.out / "labels" / (name + ".png"), labels);
