@@ -385,10 +385,8 @@ void TimeOfFlightSensor::Impl::FinishRow(int y, WorkerState* state) {
   // A pixel without a return reads out as "no return" whatever its noise, so noise is
   // drawn and read out only over [begin, end), the row's span of returns (every
   // pixel's draw is its own: the same bits as drawing the whole row).
-  const auto returned = [z, amplitude](int x) { return amplitude[x] > 0.f && z[x] > 0.f; };
   int begin = 0, end = width;
-  while (begin < end && !returned(begin)) ++begin;
-  while (end > begin && !returned(end - 1)) --end;
+  internal::ReturnSpan(z, amplitude, &begin, &end);
   std::copy(z + begin, z + end, measured_z + begin);
   std::copy(amplitude + begin, amplitude + end, measured_amplitude + begin);
   if (Noisy() && begin < end) {

@@ -99,4 +99,20 @@ void ReadOutRow(const ReadoutRules& rules, const float* z, const float* amplitud
                    depth + x, amplitude_out + x, status + x);
 }
 
+void ReturnSpan(const float* z, const float* amplitude, int* begin, int* end) {
+  const __m128 zero = _mm_setzero_ps();
+  const auto returns4 = [&](int x) {  // bit k: pixel x + k has a return
+    return _mm_movemask_ps(_mm_and_ps(_mm_cmpgt_ps(_mm_loadu_ps(amplitude + x), zero),
+                                      _mm_cmpgt_ps(_mm_loadu_ps(z + x), zero)));
+  };
+  const auto returned = [&](int x) { return amplitude[x] > 0.f && z[x] > 0.f; };
+  int b = *begin, e = *end;
+  while (b + 4 <= e && returns4(b) == 0) b += 4;
+  while (b < e && !returned(b)) ++b;
+  while (e - 4 >= b && returns4(e - 4) == 0) e -= 4;
+  while (e > b && !returned(e - 1)) --e;
+  *begin = b;
+  *end = e;
+}
+
 }  // namespace handloop::sim::internal

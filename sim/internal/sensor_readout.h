@@ -31,6 +31,11 @@ void ReadOutRowScalar(const ReadoutRules& rules, const float* z, const float* am
                       const float* measured_z, const float* measured_amplitude, int width,
                       std::uint16_t* depth, float* amplitude_out, std::uint8_t* status);
 
+// Narrows [*begin, *end) to the pixels from the first to the last with a return
+// (amplitude > 0 and z > 0), empty without one: the span a row's noise is drawn and
+// read out over. SSE2, four pixels at a time.
+void ReturnSpan(const float* z, const float* amplitude, int* begin, int* end);
+
 }  // namespace handloop::sim::internal
 
 #endif  // HANDLOOP_SIM_INTERNAL_SENSOR_READOUT_H_

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 #include <vector>
 
 #include "sim/random.h"
@@ -49,6 +50,32 @@ TEST(SensorReadoutTest, VectorAndScalarReadOutsAgreeBitwise) {
         for (std::uint8_t s = kPixelValid; s <= kPixelOutOfRange; ++s) {
           EXPECT_GT(std::count(status.begin(), status.end(), s), 0) << int(s);
         }
+      }
+    }
+  }
+}
+
+TEST(SensorReadoutTest, ReturnSpanIsFromTheFirstToTheLastReturn) {
+  // Sparse returns (amplitude and z both > 0; either alone, NaN or -0 is none) in
+  // rows of every width up to 21, from every start.
+  const float values[] = {0.f, -0.f, 1.f, -1.f, std::numeric_limits<float>::quiet_NaN()};
+  for (int width = 0; width <= 21; ++width) {
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<float> z(width), amplitude(width);
+      for (int x = 0; x < width; ++x) {
+        const auto bits = RandomBits(3, RandomStream::kSensorDepthNoise, trial, width * 32 + x);
+        z[x] = bits[0] % 4 == 0 ? values[bits[1] % 5] : 1.f;
+        amplitude[x] = bits[2] % 3 == 0 ? 1.f : values[bits[3] % 5];
+      }
+      const auto returned = [&](int x) { return amplitude[x] > 0.f && z[x] > 0.f; };
+      for (int start = 0; start <= width; ++start) {
+        int expected_begin = start, expected_end = width;
+        while (expected_begin < expected_end && !returned(expected_begin)) ++expected_begin;
+        while (expected_end > expected_begin && !returned(expected_end - 1)) --expected_end;
+        int begin = start, end = width;
+        ReturnSpan(z.data(), amplitude.data(), &begin, &end);
+        EXPECT_EQ(begin, expected_begin) << width << " " << trial << " " << start;
+        EXPECT_EQ(end, expected_end) << width << " " << trial << " " << start;
       }
     }
   }
