@@ -366,11 +366,12 @@ void DepthRenderer::Impl::WriteRow(const RowTargets& row, int y, int x0, int x1,
       std::uint8_t label = 0;
       if (which[x] == kHitMesh) {
         // The corner with the largest barycentric weight; ties go to the lower corner.
+        // In scalars, not an array indexed by the corner so far: selects, not loads.
         const MeshHit& hit = mesh_hits[x];
-        const float weights[3] = {1.f - hit.u - hit.v, hit.u, hit.v};
-        int corner = 0;
-        if (weights[1] > weights[corner]) corner = 1;
-        if (weights[2] > weights[corner]) corner = 2;
+        const float w0 = 1.f - hit.u - hit.v;
+        const bool second = hit.u > w0;
+        const float best = second ? hit.u : w0;
+        const int corner = hit.v > best ? 2 : (second ? 1 : 0);
         label = corner_labels_[3 * static_cast<size_t>(hit.triangle) + corner];
       }
       row.labels[x] = label;
