@@ -1,5 +1,7 @@
 #include "sim/internal/tof_returns.h"
 
+#include <emmintrin.h>
+
 #include <algorithm>
 #include <cmath>
 #include <vector>
@@ -167,8 +169,15 @@ const EdgeMarker::KeyRow& EdgeMarker::Keys(int y) {
   row.keys.resize(width);
   std::int32_t* keys = row.keys.data();
   DepthKeys(depth_mm_->ptr<float>(y), object_ids_->ptr<std::uint8_t>(y), width, keys);
+  // The non-zero keys' span, four keys per SSE2 compare, then key by key.
+  const auto zero4 = [keys](int x) {
+    const __m128i four = _mm_loadu_si128(reinterpret_cast<const __m128i*>(keys + x));
+    return _mm_movemask_epi8(_mm_cmpeq_epi32(four, _mm_setzero_si128())) == 0xFFFF;
+  };
   int x0 = 0, x1 = width;
+  while (x0 + 4 <= x1 && zero4(x0)) x0 += 4;
   while (x0 < x1 && keys[x0] == 0) ++x0;
+  while (x1 - 4 >= x0 && zero4(x1 - 4)) x1 -= 4;
   while (x1 > x0 && keys[x1 - 1] == 0) --x1;
   row.x0 = x0;
   row.x1 = x1;
