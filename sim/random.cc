@@ -1,7 +1,9 @@
 #include "sim/random.h"
 
 #include <Random123/philox.h>
+#if defined(__x86_64__)
 #include <immintrin.h>
+#endif
 
 #include <cmath>
 #include <vector>
@@ -21,6 +23,7 @@ std::array<std::uint32_t, 4> RandomBits(std::uint64_t seed, RandomStream stream,
 
 namespace {
 
+#if defined(__x86_64__)
 // 32 x 32 -> 64-bit products of eight lanes: the low and high halves.
 __attribute__((target("avx2"))) inline void MulHiLo8(__m256i a, __m256i m, __m256i* lo,
                                                      __m256i* hi) {
@@ -75,6 +78,7 @@ bool HasAvx2() {
   }();
   return has;
 }
+#endif  // __x86_64__
 
 }  // namespace
 
@@ -85,12 +89,14 @@ void RandomBitsRun(std::uint64_t seed, RandomStream stream, std::uint32_t frame,
   // Eight draws at a time in AVX2 where the CPU has it: the scalar rounds' bits
   // (integer arithmetic, the index wrapping alike).
   int i = 0;
+#if defined(__x86_64__)
   if (HasAvx2()) {
     for (; i + 8 <= count; i += 8) {
       Philox8Lanes(first_index + static_cast<std::uint32_t>(i), frame,
                    static_cast<std::uint32_t>(stream), key0, key1, words + 4 * i);
     }
   }
+#endif
   const r123::Philox4x32::key_type key = {{key0, key1}};
   const r123::Philox4x32 philox;
   for (; i < count; ++i) {
