@@ -46,19 +46,18 @@ int MarkFromKeys(const std::int32_t* const rows[3], int width, int begin, int en
   const std::int32_t* above = rows[0] != nullptr ? rows[0] : row;
   const std::int32_t* below = rows[2] != nullptr ? rows[2] : row;
   const auto mark_one = [&](int x) {  // with the image's left and right bounds
-    std::uint8_t marked = 0;
+    std::uint8_t edge = 0;
     for (int dx = -1; dx <= 1; ++dx) {
       if (x + dx < 0 || x + dx >= width) continue;
-      marked |= Differs(row[x], row[x + dx], threshold) |
-                Differs(row[x], above[x + dx], threshold) |
-                Differs(row[x], below[x + dx], threshold);
+      edge |= Differs(row[x], row[x + dx], threshold) | Differs(row[x], above[x + dx], threshold) |
+              Differs(row[x], below[x + dx], threshold);
     }
-    edge_row[x] = marked;
+    edge_row[x] = edge;
+    return edge;
   };
   // One pass over the interior, all eight neighbours at once (this vectorizes).
   const int inner_begin = std::max(begin, 1), inner_end = std::min(end, width - 1);
-  if (begin < inner_begin) mark_one(begin);
-  int marked = 0;
+  int marked = begin < inner_begin ? mark_one(begin) : 0;
   for (int x = inner_begin; x < inner_end; ++x) {
     const std::int32_t key = row[x];
     const std::uint8_t edge =
@@ -69,9 +68,7 @@ int MarkFromKeys(const std::int32_t* const rows[3], int width, int begin, int en
     edge_row[x] = edge;
     marked += edge;
   }
-  if (inner_end < end && inner_end >= inner_begin) mark_one(inner_end);
-  if (begin < inner_begin) marked += edge_row[begin];
-  if (inner_end < end && inner_end >= inner_begin) marked += edge_row[inner_end];
+  if (inner_end < end && inner_end >= inner_begin) marked += mark_one(inner_end);
   return marked;
 }
 

@@ -66,7 +66,8 @@ void FootprintPoints(int x, int y, int n, double footprint_px, double shift_x, d
 // another object (or a miss) or whose depth differs by more than step_mm: the pixels
 // whose footprint may straddle a depth edge (any footprint up to 2 pixels wide).
 // Depths are compared to 1/8 mm.
-// depth_mm is CV_32F (0 = miss), object_ids CV_8U. Returns the number marked.
+// depth_mm is CV_32F (0 = miss), object_ids CV_8U. Returns the number marked. The
+// reference for EdgeMarker (its test): every key computed afresh, every pixel compared.
 int MarkEdgePixels(const cv::Mat& depth_mm, const cv::Mat& object_ids, int y, float step_mm,
                    std::uint8_t* edge_row);
 
