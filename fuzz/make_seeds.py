@@ -55,10 +55,12 @@ def hand_depth(x, y):
 
 
 def forest(trees, depth):
-    """A model in the format of tracker/decision_forest_io.cc (version 2)."""
-    out = bytearray(b"HLFOREST") + struct.pack("<I", 2)
+    """A model in the format of tracker/decision_forest_io.cc (version 4)."""
+    out = bytearray(b"HLFOREST") + struct.pack("<I", 4)
     out += struct.pack("<5i", depth, 200, 20, 5, 4)
-    out += struct.pack("<5f", 60000.0, 0.5, 0.5, 150.0, 1000.0)
+    # max_offset, unary_fraction, hand_fraction, min and max depth, part_balance,
+    # offset_power, hole_mm, far_clamp_mm
+    out += struct.pack("<9f", 60000.0, 0.5, 0.5, 150.0, 1000.0, 0.0, 1.0, 10000.0, 100.0)
     out += struct.pack("<Q", 7)
     out += struct.pack("<I", trees)
     for tree in range(trees):

@@ -111,14 +111,15 @@ size_t DecisionForest::MemoryBytes() const {
   return bytes;
 }
 
-// Sums the leaves pixel (x, y), depth d = 1 / inverse, reaches into `sum`, in tree order.
-void DecisionForest::Accumulate(const internal::DepthView& view, int x, int y, float inverse,
+// Sums the leaves pixel (x, y), depth d, reaches into `sum`, in tree order.
+void DecisionForest::Accumulate(const internal::DepthView& view, int x, int y, float d,
                                 float* sum) const {
   const float trees = static_cast<float>(trees_.size());
+  const float inverse = 1.0f / d;
   for (const DecisionTree& tree : trees_) {
     const ForestNode* node = &tree.nodes[0];
     while (node->left >= 0) {
-      const bool left = view.Feature(x, y, inverse, node->u, node->v) < node->threshold;
+      const bool left = view.Feature(x, y, d, inverse, node->u, node->v) < node->threshold;
       node = &tree.nodes[node->left + (left ? 0 : 1)];
     }
     const auto& leaf = tree.leaves[node->leaf];
@@ -130,7 +131,7 @@ std::uint8_t DecisionForest::ReferenceLabel(const internal::DepthView& view, int
   if (trees_.empty() || !view.Foreground(x, y)) return 0;
   const float d = view.At(x, y);
   float sum[kForestLabels] = {};
-  Accumulate(view, x, y, 1.0f / d, sum);
+  Accumulate(view, x, y, d, sum);
   int best = 0;
   for (int l = 1; l < kForestLabels; ++l) best = sum[l] > sum[best] ? l : best;
   return static_cast<std::uint8_t>(best);
@@ -148,9 +149,12 @@ void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, s
   const int border = border_;
   const int width = depth.cols + 2 * border;
 #if defined(__SSE2__)
-  // Integer depths in the padded image: a hole value with a fraction reads the reference.
+  // Integer depths in the padded image: a hole value or clamp with a fraction (or a
+  // clamp beyond int16's depths) reads the reference.
   const bool fast = border > 0 && width <= SHRT_MAX && !trees_.empty() &&
-                    config_.hole_mm == std::floor(config_.hole_mm);
+                    config_.hole_mm == std::floor(config_.hole_mm) &&
+                    config_.far_clamp_mm == std::floor(config_.far_clamp_mm) &&
+                    config_.far_clamp_mm >= 0 && config_.far_clamp_mm <= kForestBackgroundMm;
 #else
   const bool fast = false;
 #endif
@@ -181,6 +185,7 @@ void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, s
   while (i < count) {
     const std::uint16_t* here[kLanes];  // the pixel in `padded`
     float inverse[kLanes];
+    int cap[kLanes];  // the deepest a probe reads: d + far_clamp_mm, or any depth
     int slot[kLanes];
     int lanes = 0;
     for (; i < count && lanes < kLanes; ++i) {
@@ -190,6 +195,7 @@ void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, s
       here[lanes] =
           image + static_cast<std::ptrdiff_t>(pixels[i].y + border) * width + pixels[i].x + border;
       inverse[lanes] = 1.0f / d;
+      cap[lanes] = config_.far_clamp_mm > 0 ? static_cast<int>(d + config_.far_clamp_mm) : INT_MAX;
       slot[lanes++] = static_cast<int>(i);
     }
     float sum[kLanes][kForestLabels] = {};
@@ -203,8 +209,9 @@ void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, s
           const __m128i r = _mm_cvttps_epi32(_mm_add_ps(o, _mm_or_ps(_mm_and_ps(o, sign), half)));
           // (ux + uy * width, vx + vy * width) in the low two int32.
           const __m128i offsets = _mm_madd_epi16(_mm_packs_epi32(r, r), stride);
-          const int a = here[k][_mm_cvtsi128_si32(offsets)];
-          const int b = here[k][_mm_cvtsi128_si32(_mm_srli_si128(offsets, 4))];
+          const int a = std::min<int>(here[k][_mm_cvtsi128_si32(offsets)], cap[k]);
+          const int b =
+              std::min<int>(here[k][_mm_cvtsi128_si32(_mm_srli_si128(offsets, 4))], cap[k]);
           const int f = a - b;
           index[k] = node.next + (f < node.threshold ? 0 : 1);
         }
@@ -229,7 +236,7 @@ internal::DepthView DecisionForest::View(const cv::Mat& depth) const {
     throw std::invalid_argument("DecisionForest: depth is not CV_16UC1");
   }
   return internal::DepthView(depth, config_.min_depth_mm, config_.max_depth_mm, kForestBackgroundMm,
-                             config_.hole_mm);
+                             config_.hole_mm, config_.far_clamp_mm);
 }
 
 std::array<float, kForestLabels> DecisionForest::Distribution(const cv::Mat& depth, int x,
@@ -237,7 +244,7 @@ std::array<float, kForestLabels> DecisionForest::Distribution(const cv::Mat& dep
   const internal::DepthView view = View(depth);
   std::array<float, kForestLabels> sum{};
   const float d = view.At(x, y);
-  Accumulate(view, x, y, 1.0f / d, sum.data());
+  Accumulate(view, x, y, d, sum.data());
   return sum;
 }
 

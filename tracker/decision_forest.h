@@ -5,7 +5,9 @@
 // Feature of pixel x with offsets (u, v) in pixel-millimetres:
 //   f(x) = D(x + u / d(x)) - D(x + v / d(x)),
 // d(x) the depth at x in mm, D(p) the depth at p or kForestBackgroundMm when p is
-// outside the image, has no measurement or lies outside the working volume; u / d(x)
+// outside the image, has no measurement or lies outside the working volume, and with
+// far_clamp_mm > 0 at most d(x) + far_clamp_mm (a probe far behind the pixel, off the
+// hand, reads the same whatever lies there); u / d(x)
 // is computed as u * (1 / d(x)) and rounded to the nearest pixel, halves away from zero
 // (tracker/internal/forest_feature.h, shared by training and inference). A node sends a
 // pixel left when f < threshold. tracker/FOREST.md has the training, the file format
@@ -42,6 +44,10 @@ struct ForestTrainingConfig {
   // What a probe on a pixel without a measurement reads (the sensor saturates on near
   // hands: holes in the hand, not background); kForestBackgroundMm: as background.
   float hole_mm = 10000.0f;
+  // A probe deeper than d(x) + far_clamp_mm reads d(x) + far_clamp_mm; 0: no clamp
+  // (Shotton et al.'s feature). Walls and the background behind the hand then look
+  // alike, as a segmented background would (tracker/FOREST.md: +2.3 points).
+  float far_clamp_mm = 0.0f;
   float max_depth_mm = 600.0f;
   std::uint64_t seed = 1;
   int threads = 1;  // the result does not depend on it
@@ -121,7 +127,7 @@ class DecisionForest {
   };
   internal::DepthView View(const cv::Mat& depth) const;
   // The per-pixel reference: the trees as trained, walked one pixel at a time.
-  void Accumulate(const internal::DepthView& view, int x, int y, float inverse, float* sum) const;
+  void Accumulate(const internal::DepthView& view, int x, int y, float d, float* sum) const;
   std::uint8_t ReferenceLabel(const internal::DepthView& view, int x, int y) const;
   // Labels of `count` pixels of depth, the fast walk when the border fits (else the
   // reference); the same labels.

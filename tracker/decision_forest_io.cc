@@ -12,7 +12,8 @@ namespace {
 constexpr char kMagic[8] = {'H', 'L', 'F', 'O', 'R', 'E', 'S', 'T'};
 // 2: unary_fraction and hand_fraction in the config, features rounded as internal/forest_feature.h.
 // 3: part_balance, offset_power and hole_mm in the config.
-constexpr std::uint32_t kVersion = 3;
+// 4: far_clamp_mm in the config.
+constexpr std::uint32_t kVersion = 4;
 
 std::uint64_t Fnv1a(const std::string& bytes, size_t size) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
@@ -61,8 +62,9 @@ std::string DecisionForest::Serialize() const {
                                    c.thresholds_per_offset, c.min_samples_per_leaf}) {
     Put(&out, value);
   }
-  for (const float value : {c.max_offset, c.unary_fraction, c.hand_fraction, c.min_depth_mm,
-                            c.max_depth_mm, c.part_balance, c.offset_power, c.hole_mm}) {
+  for (const float value :
+       {c.max_offset, c.unary_fraction, c.hand_fraction, c.min_depth_mm, c.max_depth_mm,
+        c.part_balance, c.offset_power, c.hole_mm, c.far_clamp_mm}) {
     Put(&out, value);
   }
   Put(&out, c.seed);
@@ -120,6 +122,7 @@ DecisionForest DecisionForest::Deserialize(const std::string& bytes) {
   c.part_balance = reader.Get<float>("config");
   c.offset_power = reader.Get<float>("config");
   c.hole_mm = reader.Get<float>("config");
+  c.far_clamp_mm = reader.Get<float>("config");
   c.seed = reader.Get<std::uint64_t>("config");
   // Inference takes 1 / d for a depth d in the volume: d >= 1 mm keeps offsets of at
   // most kMaxForestOffset within int (AddTree checks those).
@@ -128,6 +131,10 @@ DecisionForest DecisionForest::Deserialize(const std::string& bytes) {
     throw std::invalid_argument("forest model: working volume [" + std::to_string(c.min_depth_mm) +
                                 ", " + std::to_string(c.max_depth_mm) +
                                 "] mm is not 1 <= min < max");
+  }
+  if (!(c.far_clamp_mm >= 0.0f && std::isfinite(c.far_clamp_mm))) {
+    throw std::invalid_argument("forest model: far clamp " + std::to_string(c.far_clamp_mm) +
+                                " mm is not a finite value >= 0");
   }
   DecisionForest forest(c);
   const std::uint32_t trees = reader.Get<std::uint32_t>("tree count");

@@ -30,7 +30,9 @@ struct Sample {
   std::int16_t x, y;
   float inverse;  // 1 / depth
   std::uint8_t label;
+  std::uint16_t depth;  // mm, in the working volume
 };
+static_assert(sizeof(Sample) == 16, "the depth fits in the padding");
 
 double Entropy(const std::array<double, kForestLabels>& histogram, double total) {
   if (total <= 0) return 0.0;
@@ -83,7 +85,7 @@ Split BestSplit(const std::vector<DepthView>& views, const Sample* samples, size
     Candidate(config, key, c, u, v);
     for (size_t i = 0; i < count; ++i) {
       const Sample& s = samples[i];
-      features[i] = views[s.image].Feature(s.x, s.y, s.inverse, u, v);
+      features[i] = views[s.image].Feature(s.x, s.y, s.depth, s.inverse, u, v);
     }
     for (int t = 0; t < thresholds; ++t) cuts[t] = features[Hash(key, c, 2, t) % count];
     std::sort(cuts.begin(), cuts.end());
@@ -180,7 +182,9 @@ std::vector<Sample> Bag(const std::vector<ForestImage>& images, const std::vecto
       const auto& pool = balanced ? parts[present[Hash(tree_key, 6, b, j) % present.size()]]
                                   : (from_hand ? hand : foreground);
       const auto [x, y] = pool[Hash(tree_key, 2, b, j) % pool.size()];
-      samples.push_back({image, x, y, 1.0f / view.At(x, y), labels.at<std::uint8_t>(y, x)});
+      const float depth = view.At(x, y);
+      samples.push_back({image, x, y, 1.0f / depth, labels.at<std::uint8_t>(y, x),
+                         static_cast<std::uint16_t>(depth)});
     }
   }
   return samples;
@@ -198,7 +202,7 @@ DecisionTree DecisionForest::TrainTree(const std::vector<ForestImage>& images,
       throw std::invalid_argument("TrainTree: an image is not CV_16UC1 depth + CV_8UC1 labels");
     }
     views.emplace_back(image.depth, config.min_depth_mm, config.max_depth_mm, kForestBackgroundMm,
-                       config.hole_mm);
+                       config.hole_mm, config.far_clamp_mm);
   }
   const std::uint64_t tree_key = Hash(config.seed, 0x74726565 /* "tree" */, tree_index, 0);
   std::vector<Sample> samples = Bag(images, views, config, tree_key);
@@ -272,11 +276,12 @@ DecisionTree DecisionForest::TrainTree(const std::vector<ForestImage>& images,
     ParallelFor(threads, splitting.size(), [&](size_t i) {
       const size_t w = splitting[i];
       const Split& split = best[w];
-      const auto middle = std::stable_partition(
-          samples.begin() + frontier[w].begin, samples.begin() + frontier[w].end,
-          [&](const Sample& s) {
-            return views[s.image].Feature(s.x, s.y, s.inverse, split.u, split.v) < split.threshold;
-          });
+      const auto middle =
+          std::stable_partition(samples.begin() + frontier[w].begin,
+                                samples.begin() + frontier[w].end, [&](const Sample& s) {
+                                  return views[s.image].Feature(s.x, s.y, s.depth, s.inverse,
+                                                                split.u, split.v) < split.threshold;
+                                });
       middles[w] = middle - samples.begin();
     });
     for (const size_t w : splitting) {

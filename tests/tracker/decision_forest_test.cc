@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -150,20 +151,37 @@ TEST(DecisionForestTest, LabelIsTheArgmaxOfTheDistributionAndAgreesWithClassify)
 // Labels and Classify walk a padded copy of the frame (the fast walk, or the reference
 // when a probe could reach too far for it); both must give Label()'s per-pixel
 // reference labels everywhere: near the image edges, outside it, on background.
+// A wall `gap_mm` behind the scene's bar over the image's left `share`.
+void AddWall(cv::Mat* depth, double gap_mm, double share) {
+  double bar_mm = 0;
+  cv::minMaxLoc(*depth, nullptr, &bar_mm);
+  cv::Mat left = (*depth)(cv::Rect(0, 0, static_cast<int>(depth->cols * share), depth->rows));
+  left.setTo(bar_mm + gap_mm, left == 0);
+}
+
 TEST(DecisionForestTest, FastInferenceEqualsThePerPixelReference) {
-  const std::vector<ForestImage> images = TrainingScenes();
+  std::vector<ForestImage> images = TrainingScenes();
+  for (size_t i = 0; i < images.size(); i += 2) AddWall(&images[i].depth, 30 + 5 * i, 0.6);
   for (const float max_offset : {15000.0f, 60000.0f, 400000.0f /* no fast walk */}) {
     ForestTrainingConfig config = SmallConfig(2);
     config.max_offset = max_offset;
     config.min_samples_per_leaf = 2;
+    config.hand_fraction = 0.5f;  // the walls are most of the foreground
     config.hole_mm = max_offset == 60000.0f ? 0.0f : kForestBackgroundMm;  // both hole rules
+    config.far_clamp_mm = max_offset == 15000.0f ? 0.0f : 25.0f;  // with and without the clamp
     DecisionForest forest(config);
     for (int tree = 0; tree < 3; ++tree) {
       forest.AddTree(DecisionForest::TrainTree(images, config, tree));
     }
+    ForestTrainingConfig without = config;
+    without.far_clamp_mm = 0;
+    DecisionForest unclamped(without);  // the same trees
+    for (const DecisionTree& tree : forest.trees()) unclamped.AddTree(tree);
+    int clamp_decides = 0;  // pixels whose label the clamp changes
     for (const ForestImage& scene :
          {Scene(350, 10, 120), Scene(160, 300, 20), Scene(590, 160, 230)}) {
       cv::Mat depth = scene.depth.clone();
+      AddWall(&depth, 60, 0.5);
       depth.at<std::uint16_t>(5, 5) = 700;        // outside the working volume
       depth(cv::Rect(150, 110, 12, 6)).setTo(0);  // no measurement: holes in the bar
       std::vector<cv::Point> pixels = {{-1, 3}, {320, 3}, {4, -2}, {4, 240}};
@@ -182,8 +200,13 @@ TEST(DecisionForestTest, FastInferenceEqualsThePerPixelReference) {
           ASSERT_EQ(classified.at<std::uint8_t>(p), reference) << p.x << "," << p.y;
         }
         hand += reference != 0 ? 1 : 0;
+        clamp_decides += unclamped.Label(depth, p.x, p.y) != reference ? 1 : 0;
       }
-      EXPECT_GT(hand, 50);
+      EXPECT_GT(hand, 50) << max_offset;
+    }
+    // The clamp matters on these scenes, so a fast walk without it would differ.
+    if (config.far_clamp_mm > 0) {
+      EXPECT_GT(clamp_decides, 100) << max_offset;
     }
   }
 }
@@ -216,9 +239,10 @@ std::array<float, kForestLabels> ReferenceDistribution(const DecisionForest& for
     return z < c.min_depth_mm || z > c.max_depth_mm ? kForestBackgroundMm : z;
   };
   const float inverse = 1.0f / at(x, y);
+  const float deepest = c.far_clamp_mm > 0 ? at(x, y) + c.far_clamp_mm : kForestBackgroundMm;
   const auto probe = [&](const float o[2]) {
     const auto round = [](float t) { return static_cast<int>(t + std::copysign(0.5f, t)); };
-    return at(x + round(o[0] * inverse), y + round(o[1] * inverse));
+    return std::min(deepest, at(x + round(o[0] * inverse), y + round(o[1] * inverse)));
   };
   std::array<float, kForestLabels> sum{};
   for (const DecisionTree& tree : forest.trees()) {
@@ -233,9 +257,12 @@ std::array<float, kForestLabels> ReferenceDistribution(const DecisionForest& for
   return sum;
 }
 
-TEST(DecisionForestTest, InferenceWalksTheTreesAsDocumented) {
+class InferenceWalksTheTreesAsDocumented : public ::testing::TestWithParam<float> {};
+
+TEST_P(InferenceWalksTheTreesAsDocumented, WithThisFarClamp) {
   ForestTrainingConfig config = SmallConfig(2);
   config.unary_fraction = 0.3f;
+  config.far_clamp_mm = GetParam();
   DecisionForest forest(config);
   const std::vector<ForestImage> images = TrainingScenes();
   for (int tree = 0; tree < 3; ++tree) {
@@ -267,6 +294,12 @@ TEST(DecisionForestTest, InferenceWalksTheTreesAsDocumented) {
   EXPECT_GT(forest.MemoryBytes(), forest.Serialize().size());
 }
 
+// 0: Shotton et al.'s feature. 15 mm: the background (10000 mm) and the disc's
+// surroundings read 15 mm behind the pixel, so the trees' thresholds lie in +-25 mm
+// and a walk without the clamp takes other branches.
+INSTANTIATE_TEST_SUITE_P(DecisionForestTest, InferenceWalksTheTreesAsDocumented,
+                         ::testing::Values(0.0f, 15.0f));
+
 TEST(DecisionForestTest, ModelFilesRoundTripAndDamageIsRefused) {
   DecisionForest forest(SmallConfig(1));
   const std::vector<ForestImage> images = TrainingScenes();
@@ -276,6 +309,7 @@ TEST(DecisionForestTest, ModelFilesRoundTripAndDamageIsRefused) {
   const DecisionForest back = DecisionForest::Deserialize(bytes);
   ASSERT_EQ(back.trees().size(), 2u);
   EXPECT_EQ(back.config().max_depth, 12);
+  EXPECT_EQ(back.config().far_clamp_mm, 0.0f);
   // Leaves are stored to 1/65535: the labels come out the same.
   EXPECT_EQ(
       cv::norm(back.Classify(images[2].depth), forest.Classify(images[2].depth), cv::NORM_INF),
@@ -296,6 +330,16 @@ TEST(DecisionForestTest, ModelFilesRoundTripAndDamageIsRefused) {
   std::string version = bytes;
   version[8] = 7;
   EXPECT_THAT(refused(version), HasSubstr("version 7"));
+  version[8] = 3;  // before far_clamp_mm
+  EXPECT_THAT(refused(version), HasSubstr("version 3, this handloop reads 4"));
+  // The clamp round-trips; a negative one (a valid checksum, so written on purpose) is
+  // refused.
+  ForestTrainingConfig clamped = SmallConfig(1);
+  clamped.far_clamp_mm = 100.0f;
+  EXPECT_EQ(DecisionForest::Deserialize(DecisionForest(clamped).Serialize()).config().far_clamp_mm,
+            100.0f);
+  clamped.far_clamp_mm = -1.0f;
+  EXPECT_THAT(refused(DecisionForest(clamped).Serialize()), HasSubstr("far clamp"));
 }
 
 // A model must be safe to run once it loads: offsets beyond what a pixel coordinate

@@ -187,6 +187,10 @@ Command AddTrainForestCommand(CLI::App& parent) {
                   "What a probe on a pixel without a measurement reads (10000: background)")
       ->capture_default_str()
       ->check(CLI::Range(0.0f, 10000.0f));
+  app->add_option("--far-clamp-mm", options->config.far_clamp_mm,
+                  "A probe deeper than the pixel + this reads the pixel + this (0: no clamp)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 10000.0f));
   app->add_option("--unary-fraction", options->config.unary_fraction,
                   "Share of candidates comparing one probe with the pixel's own depth")
       ->capture_default_str()

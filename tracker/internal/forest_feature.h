@@ -3,6 +3,7 @@
 #ifndef HANDLOOP_TRACKER_INTERNAL_FOREST_FEATURE_H_
 #define HANDLOOP_TRACKER_INTERNAL_FOREST_FEATURE_H_
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -15,17 +16,20 @@ namespace handloop::tracker::internal {
 
 // A CV_16UC1 depth image (mm) seen through the working volume [min_mm, max_mm]: a
 // pixel outside the image or outside the volume reads `background`, one without a
-// measurement (0) reads `hole`.
+// measurement (0) reads `hole`; Feature() clamps its probes to far_clamp behind the
+// pixel when far_clamp > 0.
 struct DepthView {
   const std::uint16_t* data = nullptr;
   std::ptrdiff_t step = 0;  // elements per row
   int cols = 0, rows = 0;
   float min_mm = 0, max_mm = 0, background = 0;
-  float hole = 0;  // what a pixel without a measurement (0) in the image reads
+  float hole = 0;       // what a pixel without a measurement (0) in the image reads
+  float far_clamp = 0;  // mm behind the pixel a probe reads at most; 0: no clamp
 
   DepthView(const cv::Mat& depth, float min, float max, float bg)
       : DepthView(depth, min, max, bg, bg) {}
-  DepthView(const cv::Mat& depth, float min, float max, float bg, float no_measurement)
+  DepthView(const cv::Mat& depth, float min, float max, float bg, float no_measurement,
+            float clamp = 0)
       : data(depth.ptr<std::uint16_t>()),
         step(static_cast<std::ptrdiff_t>(depth.step1())),
         cols(depth.cols),
@@ -33,7 +37,8 @@ struct DepthView {
         min_mm(min),
         max_mm(max),
         background(bg),
-        hole(no_measurement) {}
+        hole(no_measurement),
+        far_clamp(clamp) {}
 
   // In the image and the working volume: a pixel the forest labels.
   bool Foreground(int x, int y) const {
@@ -58,10 +63,13 @@ struct DepthView {
   // float (inline; std::lrint is a libm call unless -fno-math-errno, 4 a node).
   static int Round(float t) { return static_cast<int>(t + std::copysign(0.5f, t)); }
 
-  // f = D(x + Round(u / d)) - D(x + Round(v / d)), d = D(x) given as `inverse` = 1 / d;
-  // u, v adjacent (u[0], u[1], v[0], v[1]): with SSE2 the four roundings are one
-  // vector of the same IEEE operations, so the same responses.
-  float Feature(int x, int y, float inverse, const float u[2], const float v[2]) const {
+  // f = D(x + Round(u / d)) - D(x + Round(v / d)), d = D(x) = `depth` and `inverse` =
+  // 1 / d as the caller has them, each probe at most d + far_clamp when far_clamp > 0;
+  // u, v adjacent (u[0], u[1], v[0], v[1]): with SSE2 the four roundings are one vector
+  // of the same IEEE operations, so the same responses.
+  float Feature(int x, int y, float depth, float inverse, const float u[2],
+                const float v[2]) const {
+    float a, b;
 #if defined(__SSE2__)
     if (v == u + 2) {
       const __m128 t = _mm_mul_ps(_mm_loadu_ps(u), _mm_set1_ps(inverse));
@@ -69,11 +77,19 @@ struct DepthView {
           _mm_or_ps(_mm_and_ps(t, _mm_set1_ps(-0.0f)), _mm_set1_ps(0.5f));  // copysign
       alignas(16) std::int32_t o[4];
       _mm_store_si128(reinterpret_cast<__m128i*>(o), _mm_cvttps_epi32(_mm_add_ps(t, half)));
-      return At(x + o[0], y + o[1]) - At(x + o[2], y + o[3]);
-    }
+      a = At(x + o[0], y + o[1]);
+      b = At(x + o[2], y + o[3]);
+    } else
 #endif
-    const float a = At(x + Round(u[0] * inverse), y + Round(u[1] * inverse));
-    const float b = At(x + Round(v[0] * inverse), y + Round(v[1] * inverse));
+    {
+      a = At(x + Round(u[0] * inverse), y + Round(u[1] * inverse));
+      b = At(x + Round(v[0] * inverse), y + Round(v[1] * inverse));
+    }
+    if (far_clamp > 0) {
+      const float cap = depth + far_clamp;
+      a = std::min(a, cap);
+      b = std::min(b, cap);
+    }
     return a - b;
   }
 };
