@@ -21,11 +21,11 @@ motion:
     - {dofs: [position], sigma_mm: 30, correlation_s: 0.25, start_s: 0.2, ramp_s: 0.3}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
 # measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 19.38 mm, 51.1% of frames under 20 mm, 0 frames lost, 339520 pairs per frame.
+# 19.38 mm, 51.1% of frames under 20 mm, 0 frames lost, 339406 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 21.9}
   pct_frames_tip_error_below_mm.20: {min: 46.1}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 390448}
+  counters_per_frame_mean.gaussian_pairs: {max: 390318}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

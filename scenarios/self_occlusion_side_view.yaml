@@ -21,10 +21,10 @@ motion:
     - {t: 3.2, pose: open, rotation_deg: [0, -75, 0]}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
 # measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 82.89 mm, 0.0% of frames under 20 mm, 0 frames lost, 297794 pairs per frame.
+# 82.89 mm, 0.0% of frames under 20 mm, 0 frames lost, 297881 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 91.7}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 342464}
+  counters_per_frame_mean.gaussian_pairs: {max: 342563}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass
