@@ -149,10 +149,11 @@ void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, s
   const int border = border_;
   const int width = depth.cols + 2 * border;
 #if defined(__SSE2__)
-  // Integer depths in the padded image: a hole value or clamp with a fraction (or a
-  // clamp beyond int16's depths) reads the reference.
+  // Integer depths in the padded image: a hole value or clamp with a fraction or
+  // beyond the background's depth reads the reference.
   const bool fast = border > 0 && width <= SHRT_MAX && !trees_.empty() &&
-                    config_.hole_mm == std::floor(config_.hole_mm) &&
+                    config_.hole_mm == std::floor(config_.hole_mm) && config_.hole_mm >= 0 &&
+                    config_.hole_mm <= kForestBackgroundMm &&
                     config_.far_clamp_mm == std::floor(config_.far_clamp_mm) &&
                     config_.far_clamp_mm >= 0 && config_.far_clamp_mm <= kForestBackgroundMm;
 #else

@@ -132,6 +132,12 @@ DecisionForest DecisionForest::Deserialize(const std::string& bytes) {
                                 ", " + std::to_string(c.max_depth_mm) +
                                 "] mm is not 1 <= min < max");
   }
+  // What a hole reads is a depth the fast walk stores as uint16 (found by forest_fuzzer).
+  if (!(c.hole_mm >= 0.0f && c.hole_mm <= kForestBackgroundMm)) {
+    throw std::invalid_argument("forest model: hole value " + std::to_string(c.hole_mm) +
+                                " mm is not within [0, " +
+                                std::to_string(static_cast<int>(kForestBackgroundMm)) + "]");
+  }
   if (!(c.far_clamp_mm >= 0.0f && std::isfinite(c.far_clamp_mm))) {
     throw std::invalid_argument("forest model: far clamp " + std::to_string(c.far_clamp_mm) +
                                 " mm is not a finite value >= 0");

@@ -340,6 +340,12 @@ TEST(DecisionForestTest, ModelFilesRoundTripAndDamageIsRefused) {
             100.0f);
   clamped.far_clamp_mm = -1.0f;
   EXPECT_THAT(refused(DecisionForest(clamped).Serialize()), HasSubstr("far clamp"));
+  // A hole value the fast walk cannot store as a depth (forest_fuzzer found -5.9e14).
+  for (const float hole : {-1.0f, 10001.0f, std::numeric_limits<float>::quiet_NaN()}) {
+    ForestTrainingConfig holes = SmallConfig(1);
+    holes.hole_mm = hole;
+    EXPECT_THAT(refused(DecisionForest(holes).Serialize()), HasSubstr("hole value")) << hole;
+  }
 }
 
 // A model must be safe to run once it loads: offsets beyond what a pixel coordinate
