@@ -78,7 +78,12 @@ void DecisionForest::AddTree(DecisionTree tree) {
         flat.threshold = IntegerThreshold(node.threshold);
         flat.next = base + node.left;
         for (const float o : flat.uv) reach = std::max(reach, std::abs(o));
-        depth[node.left] = depth[node.left + 1] = depth[i] + 1;  // children after parents
+        // Children come after their parents, so depth[i] is final here: the longest
+        // path to node i, also where a damaged model lets two parents share a child
+        // (forest_fuzzer: the walk then stopped short of a leaf).
+        for (const std::int32_t child : {node.left, node.left + 1}) {
+          depth[child] = std::max(depth[child], depth[i] + 1);
+        }
         flat_leaf_.push_back(-1);
       } else {
         flat.threshold = INT_MAX;

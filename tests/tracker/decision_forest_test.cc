@@ -386,5 +386,33 @@ TEST(DecisionForestTest, ModelsThatCannotBeRunSafelyAreRefused) {
   EXPECT_THAT(refused(100.0f, 150.0f, 0), HasSubstr("node 0 refers outside its tree"));
 }
 
+// A damaged model can give a node two parents at different depths (forest_fuzzer
+// found one): the fast walk must still take as many steps as the longest path, here
+// 0-1-3-5-9 (4 steps) while node 9's other parent, 7, is at depth 2.
+TEST(DecisionForestTest, ASharedChildIsWalkedToItsLeaf) {
+  DecisionTree tree;
+  tree.nodes.resize(11);
+  // Inner nodes with u = v = 0 (f = 0) and threshold 1: every pixel goes left.
+  for (const auto& [node, left] :
+       std::vector<std::pair<int, int>>{{0, 1}, {1, 3}, {2, 7}, {3, 5}, {5, 9}, {7, 9}}) {
+    tree.nodes[node].left = left;
+    tree.nodes[node].threshold = 1.0f;
+  }
+  int leaf = 0;
+  for (const int node : {4, 6, 8, 9, 10}) tree.nodes[node].leaf = leaf++;
+  tree.leaves.resize(leaf);
+  for (auto& distribution : tree.leaves) {
+    distribution.fill(0.0f);
+    distribution[2] = 1.0f;
+  }
+  tree.leaves[3].fill(0.0f);  // node 9's
+  tree.leaves[3][7] = 1.0f;
+  DecisionForest forest(SmallConfig(1));
+  forest.AddTree(tree);
+  const ForestImage scene = Scene(400, 160, 120);
+  EXPECT_EQ(forest.Label(scene.depth, 160, 120), 7);
+  EXPECT_EQ(forest.Classify(scene.depth).at<std::uint8_t>(120, 160), 7);
+}
+
 }  // namespace
 }  // namespace handloop::tracker
