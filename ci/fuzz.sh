@@ -44,7 +44,7 @@ run_target() {
   # Inputs per target in CI: about 20 s each at 2 targets at once on this 2-core machine.
   local bound
   case "$target" in
-    forest_fuzzer) bound=(-runs=500000) ;;
+    forest_fuzzer) bound=(-runs=100000) ;;  # seeds that load: about 1300 inputs/s
     tracker_config_fuzzer) bound=(-runs=300000) ;;
     depth_png_fuzzer | recording_fuzzer) bound=(-runs=40000) ;;
     scenario_fuzzer | sensor_profile_fuzzer | report_comparison_fuzzer) bound=(-runs=25000) ;;
