@@ -54,24 +54,28 @@ def hand_depth(x, y):
     return 400 + (x + y) % 30 if 120 <= x < 200 and 60 <= y < 180 else 0
 
 
-def forest(trees, depth):
-    """A model in the format of tracker/decision_forest_io.cc (version 4)."""
-    out = bytearray(b"HLFOREST") + struct.pack("<I", 4)
+def forest(trees, depth, context_trees=0):
+    """A model in the format of tracker/decision_forest_io.cc (version 5): `trees`
+    first-stage trees, then `context_trees` second-stage ones whose odd nodes read the
+    first stage's labels."""
+    out = bytearray(b"HLFOREST") + struct.pack("<I", 5)
     out += struct.pack("<5i", depth, 200, 20, 5, 4)
     # max_offset, unary_fraction, hand_fraction, min and max depth, part_balance,
-    # offset_power, hole_mm, far_clamp_mm
-    out += struct.pack("<9f", 60000.0, 0.5, 0.5, 150.0, 1000.0, 0.0, 1.0, 10000.0, 100.0)
+    # offset_power, hole_mm, far_clamp_mm, context_fraction
+    out += struct.pack("<10f", 60000.0, 0.5, 0.5, 150.0, 1000.0, 0.0, 1.0, 10000.0, 100.0, 0.5)
     out += struct.pack("<Q", 7)
-    out += struct.pack("<I", trees)
-    for tree in range(trees):
+    out += struct.pack("<I", trees + context_trees)
+    for tree in range(trees + context_trees):
+        stage = 1 if tree >= trees else 0
         inner = 2 ** depth - 1
         leaves = 2 ** depth
-        out += struct.pack("<iI", tree, inner + leaves)
+        out += struct.pack("<iiI", tree, stage, inner + leaves)
         for i in range(inner):  # breadth first: children 2i+1, 2i+2
-            out += struct.pack("<5fii", 3000.0 * (i + 1), -2000.0, 0.0, 1500.0, 10.0 * i,
-                               2 * i + 1, -1)
+            part = 1 + i % 12 if stage == 1 and i % 2 == 1 else 0
+            out += struct.pack("<5fiii", 3000.0 * (i + 1), -2000.0, 0.0, 1500.0,
+                               0.0 if part else 10.0 * i, 2 * i + 1, -1, part)
         for leaf in range(leaves):
-            out += struct.pack("<5fii", 0, 0, 0, 0, 0, -1, leaf)
+            out += struct.pack("<5fiii", 0, 0, 0, 0, 0, -1, leaf, 0)
         out += struct.pack("<I", leaves)
         for leaf in range(leaves):
             probabilities = [0] * 13
@@ -271,6 +275,7 @@ def main():
 
     write(out_dir, "forest_fuzzer", "one_tree_depth2.forest", forest(1, 2))
     write(out_dir, "forest_fuzzer", "three_trees_depth3.forest", forest(3, 3))
+    write(out_dir, "forest_fuzzer", "two_stages_depth3.forest", forest(2, 3, 1))
 
     keys = re.findall(r'(?:Real|Integer|Boolean|Text|Seed)\(\s*"([a-z_.0-9]+)"',
                       read(source_dir, "tracker/tracker_config.cc").decode())

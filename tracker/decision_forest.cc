@@ -31,6 +31,9 @@ void CheckTreeIsSafe(const DecisionTree& tree) {
   const auto nodes = static_cast<std::int64_t>(tree.nodes.size());
   const auto leaves = static_cast<std::int64_t>(tree.leaves.size());
   if (nodes == 0) throw std::invalid_argument("forest tree: no nodes");
+  if (tree.stage != 0 && tree.stage != 1) {
+    throw std::invalid_argument("forest tree: stage " + std::to_string(tree.stage) + " (0 or 1)");
+  }
   for (std::int64_t i = 0; i < nodes; ++i) {
     const ForestNode& node = tree.nodes[i];
     const bool inner = node.left >= 0;
@@ -38,6 +41,12 @@ void CheckTreeIsSafe(const DecisionTree& tree) {
     if (inner ? (left <= i || left + 1 >= nodes) : (node.leaf < 0 || node.leaf >= leaves)) {
       throw std::invalid_argument("forest tree: node " + std::to_string(i) +
                                   " refers outside its tree");
+    }
+    if (inner &&
+        (node.part < 0 || node.part >= kForestLabels || (tree.stage == 0 && node.part != 0))) {
+      throw std::invalid_argument("forest tree: node " + std::to_string(i) + " reads part " +
+                                  std::to_string(node.part) + " (stage " +
+                                  std::to_string(tree.stage) + ")");
     }
     for (const float offset : {node.u[0], node.u[1], node.v[0], node.v[1]}) {
       if (inner && !(std::abs(offset) <= kMaxForestOffset)) {
@@ -53,7 +62,17 @@ void CheckTreeIsSafe(const DecisionTree& tree) {
 
 void DecisionForest::AddTree(DecisionTree tree) {
   CheckTreeIsSafe(tree);
+  if (tree.stage == 0 && HasSecondStage()) {
+    throw std::invalid_argument("forest tree " + std::to_string(tree.index) +
+                                ": a first-stage tree after second-stage ones");
+  }
+  if (tree.stage == 1 && trees_.empty()) {
+    throw std::invalid_argument("forest tree " + std::to_string(tree.index) +
+                                ": a second-stage tree without first-stage trees");
+  }
   trees_.push_back(std::move(tree));
+  first_stage_trees_ = 0;
+  for (const DecisionTree& t : trees_) first_stage_trees_ += t.stage == 0 ? 1 : 0;
   // The flat copy: every tree's nodes in one array, leaves pre-divided by the tree
   // count, so their sum in tree order is Distribution()'s average bit for bit.
   flat_nodes_.clear();
@@ -61,9 +80,11 @@ void DecisionForest::AddTree(DecisionTree tree) {
   flat_leaves_.clear();
   roots_.clear();
   steps_.clear();
-  const float trees = static_cast<float>(trees_.size());
   float reach = 0;  // the largest |offset| coordinate
   for (const DecisionTree& t : trees_) {
+    // Leaves are averaged over their stage's trees.
+    const float trees = static_cast<float>(
+        t.stage == 0 ? first_stage_trees_ : static_cast<int>(trees_.size()) - first_stage_trees_);
     const auto base = static_cast<std::int32_t>(flat_nodes_.size());
     const auto leaf_base = static_cast<std::int32_t>(flat_leaves_.size() / kForestLabels);
     roots_.push_back(base);
@@ -77,6 +98,7 @@ void DecisionForest::AddTree(DecisionTree tree) {
         std::copy(node.v, node.v + 2, flat.uv + 2);
         flat.threshold = IntegerThreshold(node.threshold);
         flat.next = base + node.left;
+        flat.part = node.part;
         for (const float o : flat.uv) reach = std::max(reach, std::abs(o));
         // Children come after their parents, so depth[i] is final here: the longest
         // path to node i, also where a damaged model lets two parents share a child
@@ -116,27 +138,43 @@ size_t DecisionForest::MemoryBytes() const {
   return bytes;
 }
 
-// Sums the leaves pixel (x, y), depth d, reaches into `sum`, in tree order.
-void DecisionForest::Accumulate(const internal::DepthView& view, int x, int y, float d,
+DecisionForest DecisionForest::FirstStage() const {
+  DecisionForest first(config_);
+  for (int t = 0; t < first_stage_trees_; ++t) first.AddTree(trees_[t]);
+  return first;
+}
+
+// Sums the leaves pixel (x, y), depth d, reaches in the trees of `stage` into `sum`,
+// in tree order.
+void DecisionForest::Accumulate(const internal::DepthView& view, int x, int y, float d, int stage,
                                 float* sum) const {
-  const float trees = static_cast<float>(trees_.size());
+  const int first = stage == 0 ? 0 : first_stage_trees_;
+  const int last = stage == 0 ? first_stage_trees_ : static_cast<int>(trees_.size());
+  const float trees = static_cast<float>(last - first);
   const float inverse = 1.0f / d;
-  for (const DecisionTree& tree : trees_) {
+  const auto first_stage_label = [&](int px, int py) {
+    return view.Foreground(px, py) ? ReferenceLabel(view, px, py, 0) : 0;
+  };
+  for (int t = first; t < last; ++t) {
+    const DecisionTree& tree = trees_[t];
     const ForestNode* node = &tree.nodes[0];
     while (node->left >= 0) {
-      const bool left = view.Feature(x, y, d, inverse, node->u, node->v) < node->threshold;
-      node = &tree.nodes[node->left + (left ? 0 : 1)];
+      const float f = node->part == 0 ? view.Feature(x, y, d, inverse, node->u, node->v)
+                                      : internal::ContextFeature(x, y, inverse, node->u, node->v,
+                                                                 node->part, first_stage_label);
+      node = &tree.nodes[node->left + (f < node->threshold ? 0 : 1)];
     }
     const auto& leaf = tree.leaves[node->leaf];
     for (int l = 0; l < kForestLabels; ++l) sum[l] += leaf[l] / trees;
   }
 }
 
-std::uint8_t DecisionForest::ReferenceLabel(const internal::DepthView& view, int x, int y) const {
+std::uint8_t DecisionForest::ReferenceLabel(const internal::DepthView& view, int x, int y,
+                                            int stage) const {
   if (trees_.empty() || !view.Foreground(x, y)) return 0;
   const float d = view.At(x, y);
   float sum[kForestLabels] = {};
-  Accumulate(view, x, y, d, sum);
+  Accumulate(view, x, y, d, stage, sum);
   int best = 0;
   for (int l = 1; l < kForestLabels; ++l) best = sum[l] > sum[best] ? l : best;
   return static_cast<std::uint8_t>(best);
@@ -153,6 +191,7 @@ void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, s
   const internal::DepthView view = View(depth);
   const int border = border_;
   const int width = depth.cols + 2 * border;
+  const int stage = OutputStage();
 #if defined(__SSE2__)
   // Integer depths in the padded image: a hole value or clamp with a fraction or
   // beyond the background's depth reads the reference.
@@ -165,14 +204,17 @@ void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, s
   const bool fast = false;
 #endif
   if (!fast) {
-    for (size_t i = 0; i < count; ++i) labels[i] = ReferenceLabel(view, pixels[i].x, pixels[i].y);
+    for (size_t i = 0; i < count; ++i) {
+      labels[i] = ReferenceLabel(view, pixels[i].x, pixels[i].y, stage);
+    }
     return;
   }
-#if defined(__SSE2__)
+  // The depth plane, then with a second stage the plane of the first stage's labels
+  // (0 off the foreground and in the border).
   const auto background = static_cast<std::uint16_t>(kForestBackgroundMm);
   const auto hole = static_cast<std::uint16_t>(config_.hole_mm);
-  std::vector<std::uint16_t> padded(static_cast<size_t>(width) * (depth.rows + 2 * border),
-                                    background);
+  const std::ptrdiff_t plane_size = static_cast<std::ptrdiff_t>(width) * (depth.rows + 2 * border);
+  std::vector<std::uint16_t> padded(plane_size * (stage + 1), background);
   const float low = config_.min_depth_mm, high = config_.max_depth_mm;
   for (int y = 0; y < depth.rows; ++y) {
     const std::uint16_t* in = depth.ptr<std::uint16_t>(y);
@@ -182,14 +224,46 @@ void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, s
       row[x] = in[x] == 0 ? hole : z < low || z > high ? background : in[x];
     }
   }
-  const std::uint16_t* image = padded.data();
+  if (stage == 1) {
+    std::uint16_t* first_labels = padded.data() + plane_size;
+    std::fill(first_labels, first_labels + plane_size, std::uint16_t{0});
+    std::vector<cv::Point> foreground;
+    for (int y = 0; y < depth.rows; ++y) {
+      for (int x = 0; x < depth.cols; ++x) {
+        if (view.Foreground(x, y)) foreground.emplace_back(x, y);
+      }
+    }
+    std::vector<std::uint8_t> found(foreground.size());
+    WalkBatch(view, padded.data(), width, plane_size, 0, foreground.data(), foreground.size(),
+              found.data());
+    for (size_t i = 0; i < foreground.size(); ++i) {
+      first_labels[static_cast<size_t>(foreground[i].y + border) * width + foreground[i].x +
+                   border] = found[i];
+    }
+  }
+  WalkBatch(view, padded.data(), width, plane_size, stage, pixels, count, labels);
+}
+
+// The fast walk: kLanes pixels through a tree at once for a fixed number of steps
+// (their reads overlap; no branch on leaves), a node's four offsets rounded as one
+// SSE2 vector of ReferenceLabel()'s IEEE operations and turned into two index offsets
+// by one multiply-add; a second-stage node reads the label plane instead, as the
+// indicator of its part. The same leaves, so the same sums in the same order: the same
+// labels.
+void DecisionForest::WalkBatch(const internal::DepthView& view, const std::uint16_t* image,
+                               int width, std::ptrdiff_t plane_size, int stage,
+                               const cv::Point* pixels, size_t count, std::uint8_t* labels) const {
+#if defined(__SSE2__)
+  const int border = border_;
+  const size_t first_tree = stage == 0 ? 0 : first_stage_trees_;
+  const size_t last_tree = stage == 0 ? first_stage_trees_ : trees_.size();
   const __m128i stride =
       _mm_setr_epi16(1, static_cast<short>(width), 1, static_cast<short>(width), 0, 0, 0, 0);
   const __m128 sign = _mm_set1_ps(-0.0f), half = _mm_set1_ps(0.5f);
   constexpr int kLanes = 16;
   size_t i = 0;
   while (i < count) {
-    const std::uint16_t* here[kLanes];  // the pixel in `padded`
+    const std::uint16_t* here[kLanes];  // the pixel in the depth plane
     float inverse[kLanes];
     int cap[kLanes];  // the deepest a probe reads: d + far_clamp_mm, or any depth
     int slot[kLanes];
@@ -205,7 +279,7 @@ void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, s
       slot[lanes++] = static_cast<int>(i);
     }
     float sum[kLanes][kForestLabels] = {};
-    for (size_t t = 0; t < roots_.size(); ++t) {
+    for (size_t t = first_tree; t < last_tree; ++t) {
       std::int32_t index[kLanes];
       for (int k = 0; k < lanes; ++k) index[k] = roots_[t];
       for (int step = 0; step < steps_[t]; ++step) {
@@ -215,10 +289,21 @@ void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, s
           const __m128i r = _mm_cvttps_epi32(_mm_add_ps(o, _mm_or_ps(_mm_and_ps(o, sign), half)));
           // (ux + uy * width, vx + vy * width) in the low two int32.
           const __m128i offsets = _mm_madd_epi16(_mm_packs_epi32(r, r), stride);
-          const int a = std::min<int>(here[k][_mm_cvtsi128_si32(offsets)], cap[k]);
-          const int b =
-              std::min<int>(here[k][_mm_cvtsi128_si32(_mm_srli_si128(offsets, 4))], cap[k]);
-          const int f = a - b;
+          int f;
+          if (stage == 0) {
+            const int a = std::min<int>(here[k][_mm_cvtsi128_si32(offsets)], cap[k]);
+            const int b =
+                std::min<int>(here[k][_mm_cvtsi128_si32(_mm_srli_si128(offsets, 4))], cap[k]);
+            f = a - b;
+          } else {
+            // Without a branch on the node's kind: both readings, then the one it has.
+            const std::uint16_t* plane = here[k] + (node.part != 0 ? plane_size : 0);
+            const int a_raw = plane[_mm_cvtsi128_si32(offsets)];
+            const int b_raw = plane[_mm_cvtsi128_si32(_mm_srli_si128(offsets, 4))];
+            const int depth_f = std::min(a_raw, cap[k]) - std::min(b_raw, cap[k]);
+            const int context_f = (a_raw == node.part ? 1 : 0) - (b_raw == node.part ? 1 : 0);
+            f = node.part != 0 ? context_f : depth_f;
+          }
           index[k] = node.next + (f < node.threshold ? 0 : 1);
         }
       }
@@ -234,6 +319,9 @@ void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, s
       labels[slot[k]] = static_cast<std::uint8_t>(best);
     }
   }
+#else
+  (void)view, (void)image, (void)width, (void)plane_size, (void)stage, (void)pixels, (void)count,
+      (void)labels;
 #endif
 }
 
@@ -250,12 +338,12 @@ std::array<float, kForestLabels> DecisionForest::Distribution(const cv::Mat& dep
   const internal::DepthView view = View(depth);
   std::array<float, kForestLabels> sum{};
   const float d = view.At(x, y);
-  Accumulate(view, x, y, d, sum.data());
+  Accumulate(view, x, y, d, OutputStage(), sum.data());
   return sum;
 }
 
 std::uint8_t DecisionForest::Label(const cv::Mat& depth, int x, int y) const {
-  return ReferenceLabel(View(depth), x, y);
+  return ReferenceLabel(View(depth), x, y, OutputStage());
 }
 
 void DecisionForest::Labels(const cv::Mat& depth, const std::vector<cv::Point>& pixels,

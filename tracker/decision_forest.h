@@ -49,6 +49,9 @@ struct ForestTrainingConfig {
   // alike, as a segmented background would (tracker/FOREST.md: +2.3 points).
   float far_clamp_mm = 0.0f;
   float max_depth_mm = 600.0f;
+  // Second-stage trees (auto-context): the share of their candidates that read the
+  // first stage's labels (ContextFeature) instead of the depth.
+  float context_fraction = 0.5f;
   std::uint64_t seed = 1;
   int threads = 1;  // the result does not depend on it
 };
@@ -56,6 +59,9 @@ struct ForestTrainingConfig {
 struct ForestImage {
   cv::Mat depth;   // CV_16UC1, mm
   cv::Mat labels;  // CV_8UC1, 0..12
+  // The first stage's labels of depth (CV_8UC1, DecisionForest::Classify of a forest of
+  // first-stage trees): needed to train a second-stage tree only.
+  cv::Mat first_stage;
 };
 
 struct ForestNode {
@@ -64,6 +70,9 @@ struct ForestNode {
   float threshold = 0;
   std::int32_t left = -1;  // children at left, left + 1; -1: a leaf
   std::int32_t leaf = -1;  // index into the tree's leaves
+  // 0: the depth feature; 1-12 (second-stage trees only): the context feature of that
+  // part, on the first stage's labels (tracker/internal/forest_feature.h).
+  std::int32_t part = 0;
 };
 
 // Inference takes 1 / d for a depth d in the volume: with d >= 1 mm an offset of at
@@ -71,8 +80,11 @@ struct ForestNode {
 constexpr float kMaxForestOffset = 16777216.0f;  // 2^24
 
 struct DecisionTree {
-  std::int32_t index = 0;         // which tree of the forest: it keys its bag and candidates
-  std::vector<ForestNode> nodes;  // nodes[0] is the root
+  std::int32_t index = 0;  // which tree of the forest: it keys its bag and candidates
+  // 0: a first-stage tree (depth features); 1: a second-stage tree, which also reads the
+  // labels of the forest's first-stage trees (auto-context, tracker/FOREST.md).
+  std::int32_t stage = 0;
+  std::vector<ForestNode> nodes;                         // nodes[0] is the root
   std::vector<std::array<float, kForestLabels>> leaves;  // class distributions
 };
 
@@ -81,17 +93,26 @@ class DecisionForest {
   DecisionForest() = default;
   explicit DecisionForest(ForestTrainingConfig config) : config_(config) {}
 
-  // Trains tree `tree_index` (its own bag of images and candidates, so trees trained
-  // as separate jobs merge into the forest one job trains).
+  // Trains tree `tree_index` of `stage` (its own bag of images and candidates, so trees
+  // trained as separate jobs merge into the forest one job trains). Stage 1 needs every
+  // image's first_stage labels.
   static DecisionTree TrainTree(const std::vector<ForestImage>& images,
-                                const ForestTrainingConfig& config, int tree_index);
+                                const ForestTrainingConfig& config, int tree_index, int stage = 0);
 
   // Throws std::invalid_argument naming the node if the tree cannot be walked safely:
   // a child or leaf index outside the tree, a child before its parent, or an offset
-  // beyond kMaxForestOffset (the model reader relies on this).
+  // beyond kMaxForestOffset (the model reader relies on this); also a stage other than
+  // 0 or 1, a first-stage tree after a second-stage one, a second-stage tree without
+  // first-stage trees, and a part outside 0-12 (or not 0 in a first-stage tree).
   void AddTree(DecisionTree tree);
   const std::vector<DecisionTree>& trees() const { return trees_; }
   const ForestTrainingConfig& config() const { return config_; }
+
+  // With second-stage trees the forest's output is theirs, averaged; the first stage
+  // only supplies their context labels.
+  bool HasSecondStage() const { return !trees_.empty() && trees_.back().stage == 1; }
+  // The first-stage trees alone, as a forest (the labels a second stage reads).
+  DecisionForest FirstStage() const;
 
   // The averaged class distribution at pixel (x, y) of depth (CV_16UC1).
   std::array<float, kForestLabels> Distribution(const cv::Mat& depth, int x, int y) const;
@@ -124,15 +145,24 @@ class DecisionForest {
     float uv[4];             // u[0], u[1], v[0], v[1]
     std::int32_t threshold;  // ceil(threshold): the responses are integers, same choices
     std::int32_t next;       // the left child (right: next + 1); a leaf: itself
+    std::int32_t part;       // ForestNode::part (read by second-stage walks only)
   };
   internal::DepthView View(const cv::Mat& depth) const;
-  // The per-pixel reference: the trees as trained, walked one pixel at a time.
-  void Accumulate(const internal::DepthView& view, int x, int y, float d, float* sum) const;
-  std::uint8_t ReferenceLabel(const internal::DepthView& view, int x, int y) const;
+  // The per-pixel reference: the trees of `stage` as trained, walked one pixel at a
+  // time (a second stage's context probes take ReferenceLabel of the first).
+  void Accumulate(const internal::DepthView& view, int x, int y, float d, int stage,
+                  float* sum) const;
+  std::uint8_t ReferenceLabel(const internal::DepthView& view, int x, int y, int stage) const;
   // Labels of `count` pixels of depth, the fast walk when the border fits (else the
   // reference); the same labels.
   void LabelBatch(const cv::Mat& depth, const cv::Point* pixels, size_t count,
                   std::uint8_t* labels) const;
+  // The fast walk of the trees of `stage` over `count` pixels of the padded planes
+  // (depth, then with a second stage the first stage's labels, plane_size apart).
+  void WalkBatch(const internal::DepthView& view, const std::uint16_t* image, int width,
+                 std::ptrdiff_t plane_size, int stage, const cv::Point* pixels, size_t count,
+                 std::uint8_t* labels) const;
+  int OutputStage() const { return HasSecondStage() ? 1 : 0; }
 
   ForestTrainingConfig config_;
   std::vector<DecisionTree> trees_;
@@ -141,6 +171,7 @@ class DecisionForest {
   std::vector<float> flat_leaves_;       // kForestLabels a leaf, divided by the tree count
   std::vector<std::int32_t> roots_;
   std::vector<std::int32_t> steps_;  // per tree: its deepest leaf's depth
+  int first_stage_trees_ = 0;        // trees_[0, first_stage_trees_) are stage 0
   int border_ = 0;                   // pixels any probe can reach beyond the image; 0: no fast walk
 };
 

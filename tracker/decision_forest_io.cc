@@ -13,7 +13,9 @@ constexpr char kMagic[8] = {'H', 'L', 'F', 'O', 'R', 'E', 'S', 'T'};
 // 2: unary_fraction and hand_fraction in the config, features rounded as internal/forest_feature.h.
 // 3: part_balance, offset_power and hole_mm in the config.
 // 4: far_clamp_mm in the config.
-constexpr std::uint32_t kVersion = 4;
+// 5: second-stage trees (auto-context): context_fraction in the config, a stage per
+//    tree, a part per node.
+constexpr std::uint32_t kVersion = 5;
 
 std::uint64_t Fnv1a(const std::string& bytes, size_t size) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
@@ -64,13 +66,14 @@ std::string DecisionForest::Serialize() const {
   }
   for (const float value :
        {c.max_offset, c.unary_fraction, c.hand_fraction, c.min_depth_mm, c.max_depth_mm,
-        c.part_balance, c.offset_power, c.hole_mm, c.far_clamp_mm}) {
+        c.part_balance, c.offset_power, c.hole_mm, c.far_clamp_mm, c.context_fraction}) {
     Put(&out, value);
   }
   Put(&out, c.seed);
   Put(&out, static_cast<std::uint32_t>(trees_.size()));
   for (const DecisionTree& tree : trees_) {
     Put(&out, tree.index);
+    Put(&out, tree.stage);
     Put(&out, static_cast<std::uint32_t>(tree.nodes.size()));
     for (const ForestNode& node : tree.nodes) {
       for (const float value : {node.u[0], node.u[1], node.v[0], node.v[1], node.threshold}) {
@@ -78,6 +81,7 @@ std::string DecisionForest::Serialize() const {
       }
       Put(&out, node.left);
       Put(&out, node.leaf);
+      Put(&out, node.part);
     }
     Put(&out, static_cast<std::uint32_t>(tree.leaves.size()));
     for (const auto& leaf : tree.leaves) {
@@ -123,6 +127,7 @@ DecisionForest DecisionForest::Deserialize(const std::string& bytes) {
   c.offset_power = reader.Get<float>("config");
   c.hole_mm = reader.Get<float>("config");
   c.far_clamp_mm = reader.Get<float>("config");
+  c.context_fraction = reader.Get<float>("config");
   c.seed = reader.Get<std::uint64_t>("config");
   // Inference takes 1 / d for a depth d in the volume: d >= 1 mm keeps offsets of at
   // most kMaxForestOffset within int (AddTree checks those).
@@ -147,6 +152,7 @@ DecisionForest DecisionForest::Deserialize(const std::string& bytes) {
   for (std::uint32_t t = 0; t < trees; ++t) {
     DecisionTree tree;
     tree.index = reader.Get<std::int32_t>("tree index");
+    tree.stage = reader.Get<std::int32_t>("tree stage");
     const std::uint32_t nodes = reader.Get<std::uint32_t>("node count");
     if (nodes == 0 || nodes > body) throw std::invalid_argument("forest model: bad node count");
     tree.nodes.resize(nodes);
@@ -158,6 +164,7 @@ DecisionForest DecisionForest::Deserialize(const std::string& bytes) {
       node.threshold = reader.Get<float>("node");
       node.left = reader.Get<std::int32_t>("node");
       node.leaf = reader.Get<std::int32_t>("node");
+      node.part = reader.Get<std::int32_t>("node");
     }
     const std::uint32_t leaves = reader.Get<std::uint32_t>("leaf count");
     if (leaves > nodes) throw std::invalid_argument("forest model: bad leaf count");

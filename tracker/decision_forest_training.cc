@@ -16,6 +16,14 @@ namespace handloop::tracker {
 namespace {
 
 using internal::DepthView;
+using internal::LabelView;
+
+// What a tree reads of its training images: the depth and, for a second-stage tree,
+// the first stage's labels.
+struct TrainingViews {
+  std::vector<DepthView> depth;
+  std::vector<LabelView> first_stage;  // empty for a first-stage tree
+};
 
 // A pure function of its keys: training draws depend on nothing else.
 std::uint64_t Hash(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint64_t c) {
@@ -47,8 +55,16 @@ struct Split {
   double gain = 0.0;
   int candidate = -1;  // offset index; ties go to the lower index, then threshold
   float u[2] = {0, 0}, v[2] = {0, 0};
+  int part = 0;  // ForestNode::part
   float threshold = 0;
 };
+
+// The response of sample s to the feature (u, v, part) (ForestNode::part).
+float Response(const TrainingViews& views, const Sample& s, const float u[2], const float v[2],
+               int part) {
+  if (part == 0) return views.depth[s.image].Feature(s.x, s.y, s.depth, s.inverse, u, v);
+  return internal::ContextFeature(s.x, s.y, s.inverse, u, v, part, views.first_stage[s.image]);
+}
 
 // One offset coordinate: uniform in +-max_offset for power 1 (the draws of format 2),
 // else sign * max_offset * U^power, denser near 0 where the fingers' scale is.
@@ -59,9 +75,13 @@ float Offset(const ForestTrainingConfig& config, std::uint64_t bits) {
 }
 
 // Candidate c of a node: offsets u, v; v = 0 (f = D(x + u / d) - d) for a share
-// unary_fraction of the candidates.
-void Candidate(const ForestTrainingConfig& config, std::uint64_t key, int c, float u[2],
-               float v[2]) {
+// unary_fraction of the candidates; for a second-stage tree a share context_fraction
+// reads the first stage's labels as the indicator of a part drawn from 1-12.
+void Candidate(const ForestTrainingConfig& config, std::uint64_t key, int c, bool second_stage,
+               float u[2], float v[2], int* part) {
+  *part = second_stage && Uniform(Hash(key, c, 4, 0)) < config.context_fraction
+              ? 1 + static_cast<int>(Hash(key, c, 5, 0) % (kForestLabels - 1))
+              : 0;
   const bool unary = Uniform(Hash(key, c, 3, 0)) < config.unary_fraction;
   for (int axis = 0; axis < 2; ++axis) {
     u[axis] = Offset(config, Hash(key, c, 0, axis));
@@ -70,7 +90,7 @@ void Candidate(const ForestTrainingConfig& config, std::uint64_t key, int c, flo
 }
 
 // The best split among candidate offsets [first, last) of a node's samples.
-Split BestSplit(const std::vector<DepthView>& views, const Sample* samples, size_t count,
+Split BestSplit(const TrainingViews& views, const Sample* samples, size_t count,
                 const ForestTrainingConfig& config, std::uint64_t key, int first, int last) {
   std::array<double, kForestLabels> parent{};
   for (size_t i = 0; i < count; ++i) parent[samples[i].label] += 1;
@@ -82,11 +102,9 @@ Split BestSplit(const std::vector<DepthView>& views, const Sample* samples, size
   Split best;
   for (int c = first; c < last; ++c) {
     float u[2], v[2];
-    Candidate(config, key, c, u, v);
-    for (size_t i = 0; i < count; ++i) {
-      const Sample& s = samples[i];
-      features[i] = views[s.image].Feature(s.x, s.y, s.depth, s.inverse, u, v);
-    }
+    int part;
+    Candidate(config, key, c, !views.first_stage.empty(), u, v, &part);
+    for (size_t i = 0; i < count; ++i) features[i] = Response(views, samples[i], u, v, part);
     for (int t = 0; t < thresholds; ++t) cuts[t] = features[Hash(key, c, 2, t) % count];
     std::sort(cuts.begin(), cuts.end());
     for (auto& bin : bins) bin.fill(0.0);
@@ -115,6 +133,7 @@ Split BestSplit(const std::vector<DepthView>& views, const Sample* samples, size
         best.candidate = c;
         std::copy(u, u + 2, best.u);
         std::copy(v, v + 2, best.v);
+        best.part = part;
         best.threshold = cuts[t];
       }
     }
@@ -193,21 +212,32 @@ std::vector<Sample> Bag(const std::vector<ForestImage>& images, const std::vecto
 }  // namespace
 
 DecisionTree DecisionForest::TrainTree(const std::vector<ForestImage>& images,
-                                       const ForestTrainingConfig& config, int tree_index) {
+                                       const ForestTrainingConfig& config, int tree_index,
+                                       int stage) {
   if (images.empty()) throw std::invalid_argument("TrainTree: no training images");
-  std::vector<DepthView> views;
+  if (stage != 0 && stage != 1) throw std::invalid_argument("TrainTree: stage is 0 or 1");
+  TrainingViews views;
   for (const ForestImage& image : images) {
     if (image.depth.type() != CV_16UC1 || image.labels.type() != CV_8UC1 ||
         image.depth.size() != image.labels.size()) {
       throw std::invalid_argument("TrainTree: an image is not CV_16UC1 depth + CV_8UC1 labels");
     }
-    views.emplace_back(image.depth, config.min_depth_mm, config.max_depth_mm, kForestBackgroundMm,
-                       config.hole_mm, config.far_clamp_mm);
+    views.depth.emplace_back(image.depth, config.min_depth_mm, config.max_depth_mm,
+                             kForestBackgroundMm, config.hole_mm, config.far_clamp_mm);
+    if (stage == 1) {
+      if (image.first_stage.type() != CV_8UC1 || image.first_stage.size() != image.depth.size()) {
+        throw std::invalid_argument(
+            "TrainTree: a second-stage tree needs each image's first-stage labels (CV_8UC1, "
+            "the depth's size)");
+      }
+      views.first_stage.emplace_back(image.first_stage);
+    }
   }
-  const std::uint64_t tree_key = Hash(config.seed, 0x74726565 /* "tree" */, tree_index, 0);
-  std::vector<Sample> samples = Bag(images, views, config, tree_key);
+  const std::uint64_t tree_key = Hash(config.seed, 0x74726565 /* "tree" */, tree_index, stage);
+  std::vector<Sample> samples = Bag(images, views.depth, config, tree_key);
   DecisionTree tree;
   tree.index = tree_index;
+  tree.stage = stage;
   tree.nodes.emplace_back();
   struct Work {
     int node;
@@ -266,6 +296,7 @@ DecisionTree DecisionForest::TrainTree(const std::vector<ForestImage>& images,
       ForestNode& node = tree.nodes[work.node];
       std::copy(best[w].u, best[w].u + 2, node.u);
       std::copy(best[w].v, best[w].v + 2, node.v);
+      node.part = best[w].part;
       node.threshold = best[w].threshold;
       node.left = static_cast<std::int32_t>(tree.nodes.size());
       tree.nodes.emplace_back();
@@ -276,12 +307,11 @@ DecisionTree DecisionForest::TrainTree(const std::vector<ForestImage>& images,
     ParallelFor(threads, splitting.size(), [&](size_t i) {
       const size_t w = splitting[i];
       const Split& split = best[w];
-      const auto middle =
-          std::stable_partition(samples.begin() + frontier[w].begin,
-                                samples.begin() + frontier[w].end, [&](const Sample& s) {
-                                  return views[s.image].Feature(s.x, s.y, s.depth, s.inverse,
-                                                                split.u, split.v) < split.threshold;
-                                });
+      const auto middle = std::stable_partition(
+          samples.begin() + frontier[w].begin, samples.begin() + frontier[w].end,
+          [&](const Sample& s) {
+            return Response(views, s, split.u, split.v, split.part) < split.threshold;
+          });
       middles[w] = middle - samples.begin();
     });
     for (const size_t w : splitting) {

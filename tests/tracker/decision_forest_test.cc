@@ -20,7 +20,7 @@ using ::testing::HasSubstr;
 // the same at any distance.
 ForestImage Scene(double depth_mm, int centre_x, int centre_y) {
   ForestImage image{cv::Mat(240, 320, CV_16UC1, cv::Scalar(0)),
-                    cv::Mat(240, 320, CV_8UC1, cv::Scalar(0))};
+                    cv::Mat(240, 320, CV_8UC1, cv::Scalar(0)), cv::Mat()};
   const double px_per_mm = 224.5 / depth_mm;
   const int half_width = static_cast<int>(std::lround(45 * px_per_mm));
   const int half_height = static_cast<int>(std::lround(12 * px_per_mm));
@@ -330,8 +330,8 @@ TEST(DecisionForestTest, ModelFilesRoundTripAndDamageIsRefused) {
   std::string version = bytes;
   version[8] = 7;
   EXPECT_THAT(refused(version), HasSubstr("version 7"));
-  version[8] = 3;  // before far_clamp_mm
-  EXPECT_THAT(refused(version), HasSubstr("version 3, this handloop reads 4"));
+  version[8] = 4;  // before second-stage trees
+  EXPECT_THAT(refused(version), HasSubstr("version 4, this handloop reads 5"));
   // The clamp round-trips; a negative one (a valid checksum, so written on purpose) is
   // refused.
   ForestTrainingConfig clamped = SmallConfig(1);

@@ -26,7 +26,7 @@ inline std::shared_ptr<const DecisionForest> SmallTestForest() {
     for (int i = 0; i < 80; ++i) {
       sim::DatasetItem item;
       worker.Make(i, &item);
-      images.push_back({item.depth.clone(), item.labels.clone()});
+      images.push_back({item.depth.clone(), item.labels.clone(), cv::Mat()});
     }
     ForestTrainingConfig config;
     config.max_depth = 14;

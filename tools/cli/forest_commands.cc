@@ -131,9 +131,11 @@ void PrintConfusion(const Confusion& confusion, size_t images,
 
 Command AddTrainForestCommand(CLI::App& parent) {
   struct Options {
-    std::string data, out;
+    std::string data, out, first_stage;
     int tree = -1;
     int trees = 3;
+    int context_trees = 0;
+    float context_share = 0.0f;
     int images = 0;
     tracker::ForestTrainingConfig config;
   };
@@ -151,6 +153,26 @@ Command AddTrainForestCommand(CLI::App& parent) {
   app->add_option("--trees", options->trees, "Trees of the forest")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
+  app->add_option("--context-trees", options->context_trees,
+                  "Second-stage trees (auto-context), trained after the --trees first-stage "
+                  "trees on their labels; the forest's output is theirs")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000));
+  app->add_option("--context-fraction", options->config.context_fraction,
+                  "Share of a second-stage tree's candidates that read the first stage's labels")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 1.0f));
+  app->add_option("--first-stage", options->first_stage,
+                  "With --context-trees: take the first stage from this model (its first-stage "
+                  "trees) instead of training it; the settings given here train the second")
+      ->check(CLI::ExistingFile);
+  app->add_option(
+         "--context-share", options->context_share,
+         "With --context-trees: the share of the items, the last ones, that train the "
+         "second stage only (on first-stage labels of images the first stage never saw); 0: "
+         "both stages on every item")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 0.95f));
   app->add_option("--images", options->images, "Use the first N items (default all)")
       ->check(CLI::Range(1, 100000000));
   app->add_option("--max-depth", options->config.max_depth)
@@ -200,17 +222,69 @@ Command AddTrainForestCommand(CLI::App& parent) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   return {app, [options] {
-            const std::vector<tracker::ForestImage> items =
-                LoadItems(options->data, options->images);
+            if (options->tree >= 0 && options->context_trees > 0) {
+              throw sim::InputError(
+                  "--tree with --context-trees: a second stage trains in one job, after its "
+                  "first stage");
+            }
+            std::vector<tracker::ForestImage> items = LoadItems(options->data, options->images);
+            const size_t loaded = items.size();
+            // The second stage's own items: trained on the first stage's labels of images
+            // it was not trained on, as it will see them at inference.
+            const size_t first_stage_items =
+                options->context_trees > 0
+                    ? std::max<size_t>(1, static_cast<size_t>(std::llround(
+                                              items.size() * (1.0 - options->context_share))))
+                    : items.size();
+            std::vector<tracker::ForestImage> second_items(items.begin() + first_stage_items,
+                                                           items.end());
+            if (options->context_trees > 0 && second_items.empty()) second_items = items;
+            items.resize(first_stage_items);
             const auto start = std::chrono::steady_clock::now();
             tracker::DecisionForest forest(options->config);
             const int first = options->tree >= 0 ? options->tree : 0;
             const int last = options->tree >= 0 ? options->tree + 1 : options->trees;
-            for (int tree = first; tree < last; ++tree) {
-              forest.AddTree(tracker::DecisionForest::TrainTree(items, options->config, tree));
-              std::printf("train-forest: tree %d: %zu nodes, %zu leaves\n", tree,
+            const auto train = [&](int tree, int stage) {
+              forest.AddTree(tracker::DecisionForest::TrainTree(stage == 0 ? items : second_items,
+                                                                options->config, tree, stage));
+              std::printf("train-forest: tree %d (stage %d): %zu nodes, %zu leaves\n", tree, stage,
                           forest.trees().back().nodes.size(), forest.trees().back().leaves.size());
               std::fflush(stdout);  // progress in a log file too
+            };
+            if (!options->first_stage.empty()) {
+              if (options->context_trees == 0) {
+                throw sim::InputError("--first-stage needs --context-trees");
+              }
+              const tracker::DecisionForest given = ReadForest(options->first_stage).FirstStage();
+              // What inference reads of the config must agree; the training settings
+              // (depth, pixels, candidates) may differ between the stages.
+              const tracker::ForestTrainingConfig& theirs = given.config();
+              const tracker::ForestTrainingConfig& ours = options->config;
+              if (theirs.min_depth_mm != ours.min_depth_mm ||
+                  theirs.max_depth_mm != ours.max_depth_mm || theirs.hole_mm != ours.hole_mm ||
+                  theirs.far_clamp_mm != ours.far_clamp_mm) {
+                throw sim::InputError(options->first_stage +
+                                      ": its first stage reads depth with another working "
+                                      "volume, hole value or far clamp than this command");
+              }
+              for (const tracker::DecisionTree& tree : given.trees()) forest.AddTree(tree);
+            } else {
+              for (int tree = first; tree < last; ++tree) train(tree, 0);
+            }
+            if (options->context_trees > 0) {
+              // The first stage's labels of every training image, as inference makes them.
+              std::atomic<size_t> next{0};
+              const auto worker = [&] {
+                for (size_t i = next++; i < second_items.size(); i = next++) {
+                  second_items[i].first_stage = forest.Classify(second_items[i].depth);
+                }
+              };
+              std::vector<std::thread> pool;
+              for (int t = 1; t < options->config.threads; ++t) pool.emplace_back(worker);
+              worker();
+              for (std::thread& thread : pool) thread.join();
+              const int first_context = static_cast<int>(forest.trees().size());
+              for (int k = 0; k < options->context_trees; ++k) train(first_context + k, 1);
             }
             const double seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -218,7 +292,7 @@ Command AddTrainForestCommand(CLI::App& parent) {
             std::printf(
                 "train-forest: %d tree(s) on %zu images in %.1f s into %s (%zu bytes; %zu bytes "
                 "in memory)\n",
-                last - first, items.size(), seconds, options->out.c_str(),
+                last - first + options->context_trees, loaded, seconds, options->out.c_str(),
                 forest.Serialize().size(), forest.MemoryBytes());
             return kExitOk;
           }};
@@ -268,6 +342,7 @@ Command AddEvalForestCommand(CLI::App& parent) {
     std::string model, data, overlays;
     int images = 0;
     int threads = 2;
+    bool first_stage = false;
   };
   auto options = std::make_shared<Options>();
   CLI::App* app = parent.add_subcommand(
@@ -283,37 +358,40 @@ Command AddEvalForestCommand(CLI::App& parent) {
       ->capture_default_str()
       ->check(CLI::Range(1, 64));
   app->add_option("--overlays", options->overlays, "Write label-overlay PNGs of 4 items here");
-  return {app, [options] {
-            const tracker::DecisionForest forest = ReadForest(options->model);
-            const std::vector<tracker::ForestImage> items =
-                LoadItems(options->data, options->images);
-            std::vector<cv::Mat> predicted(items.size());
-            std::atomic<size_t> next{0};
-            const auto worker = [&] {
-              for (size_t i = next++; i < items.size(); i = next++) {
-                predicted[i] = forest.Classify(items[i].depth);
-              }
-            };
-            std::vector<std::thread> pool;
-            for (int t = 1; t < options->threads; ++t) pool.emplace_back(worker);
-            worker();
-            for (std::thread& thread : pool) thread.join();
-            const Confusion confusion = Count(forest, items, predicted);
-            PrintConfusion(confusion, items.size(), forest.config());
-            for (size_t i = 0; i < items.size() && !options->overlays.empty() && i < 4; ++i) {
-              fs::create_directories(options->overlays);
-              cv::Mat colours, truth_colours, both;
-              cv::applyColorMap(predicted[i] * 20, colours, cv::COLORMAP_JET);
-              colours.setTo(0, predicted[i] == 0);
-              cv::applyColorMap(items[i].labels * 20, truth_colours, cv::COLORMAP_JET);
-              truth_colours.setTo(0, items[i].labels == 0);
-              cv::hconcat(truth_colours, colours, both);
-              char name[64];
-              std::snprintf(name, sizeof name, "overlay_%02zu.png", i);
-              WriteTextFileAtomically(fs::path(options->overlays) / name, sim::EncodePng(both));
-            }
-            return kExitOk;
-          }};
+  app->add_flag("--first-stage", options->first_stage,
+                "Evaluate the model's first-stage trees alone (what its second stage reads)");
+  return {
+      app, [options] {
+        const tracker::DecisionForest model = ReadForest(options->model);
+        const tracker::DecisionForest forest = options->first_stage ? model.FirstStage() : model;
+        const std::vector<tracker::ForestImage> items = LoadItems(options->data, options->images);
+        std::vector<cv::Mat> predicted(items.size());
+        std::atomic<size_t> next{0};
+        const auto worker = [&] {
+          for (size_t i = next++; i < items.size(); i = next++) {
+            predicted[i] = forest.Classify(items[i].depth);
+          }
+        };
+        std::vector<std::thread> pool;
+        for (int t = 1; t < options->threads; ++t) pool.emplace_back(worker);
+        worker();
+        for (std::thread& thread : pool) thread.join();
+        const Confusion confusion = Count(forest, items, predicted);
+        PrintConfusion(confusion, items.size(), forest.config());
+        for (size_t i = 0; i < items.size() && !options->overlays.empty() && i < 4; ++i) {
+          fs::create_directories(options->overlays);
+          cv::Mat colours, truth_colours, both;
+          cv::applyColorMap(predicted[i] * 20, colours, cv::COLORMAP_JET);
+          colours.setTo(0, predicted[i] == 0);
+          cv::applyColorMap(items[i].labels * 20, truth_colours, cv::COLORMAP_JET);
+          truth_colours.setTo(0, items[i].labels == 0);
+          cv::hconcat(truth_colours, colours, both);
+          char name[64];
+          std::snprintf(name, sizeof name, "overlay_%02zu.png", i);
+          WriteTextFileAtomically(fs::path(options->overlays) / name, sim::EncodePng(both));
+        }
+        return kExitOk;
+      }};
 }
 
 }  // namespace handloop::cli

@@ -64,33 +64,76 @@ struct DepthView {
   static int Round(float t) { return static_cast<int>(t + std::copysign(0.5f, t)); }
 
   // f = D(x + Round(u / d)) - D(x + Round(v / d)), d = D(x) = `depth` and `inverse` =
-  // 1 / d as the caller has them, each probe at most d + far_clamp when far_clamp > 0;
-  // u, v adjacent (u[0], u[1], v[0], v[1]): with SSE2 the four roundings are one vector
-  // of the same IEEE operations, so the same responses.
+  // 1 / d as the caller has them, each probe at most d + far_clamp when far_clamp > 0.
   float Feature(int x, int y, float depth, float inverse, const float u[2],
                 const float v[2]) const {
-    float a, b;
-#if defined(__SSE2__)
-    if (v == u + 2) {
-      const __m128 t = _mm_mul_ps(_mm_loadu_ps(u), _mm_set1_ps(inverse));
-      const __m128 half =
-          _mm_or_ps(_mm_and_ps(t, _mm_set1_ps(-0.0f)), _mm_set1_ps(0.5f));  // copysign
-      alignas(16) std::int32_t o[4];
-      _mm_store_si128(reinterpret_cast<__m128i*>(o), _mm_cvttps_epi32(_mm_add_ps(t, half)));
-      a = At(x + o[0], y + o[1]);
-      b = At(x + o[2], y + o[3]);
-    } else
-#endif
-    {
-      a = At(x + Round(u[0] * inverse), y + Round(u[1] * inverse));
-      b = At(x + Round(v[0] * inverse), y + Round(v[1] * inverse));
-    }
+    int o[4];
+    ProbeOffsets(inverse, u, v, o);
+    float a = At(x + o[0], y + o[1]);
+    float b = At(x + o[2], y + o[3]);
     if (far_clamp > 0) {
       const float cap = depth + far_clamp;
       a = std::min(a, cap);
       b = std::min(b, cap);
     }
     return a - b;
+  }
+
+  // The probes' pixel offsets (Round(u * inverse), Round(v * inverse)) into o[0..3];
+  // u, v adjacent (u[0], u[1], v[0], v[1]): with SSE2 the four roundings are one vector
+  // of the same IEEE operations, so the same offsets.
+  static void ProbeOffsets(float inverse, const float u[2], const float v[2], int o[4]) {
+#if defined(__SSE2__)
+    if (v == u + 2) {
+      const __m128 t = _mm_mul_ps(_mm_loadu_ps(u), _mm_set1_ps(inverse));
+      const __m128 half =
+          _mm_or_ps(_mm_and_ps(t, _mm_set1_ps(-0.0f)), _mm_set1_ps(0.5f));  // copysign
+      alignas(16) std::int32_t rounded[4];
+      _mm_store_si128(reinterpret_cast<__m128i*>(rounded), _mm_cvttps_epi32(_mm_add_ps(t, half)));
+      std::copy(rounded, rounded + 4, o);
+      return;
+    }
+#endif
+    o[0] = Round(u[0] * inverse);
+    o[1] = Round(u[1] * inverse);
+    o[2] = Round(v[0] * inverse);
+    o[3] = Round(v[1] * inverse);
+  }
+};
+
+// The context feature of a second-stage node (decision_forest.h, auto-context): the
+// first stage's labels at the two probes of a depth feature's offsets, as indicators of
+// one part: f = [L(x + Round(u / d)) == part] - [L(x + Round(v / d)) == part], in
+// {-1, 0, 1}. `label_at(x, y)` is the first stage's label of a pixel, 0 off the
+// foreground and outside the image.
+template <typename LabelAt>
+float ContextFeature(int x, int y, float inverse, const float u[2], const float v[2], int part,
+                     const LabelAt& label_at) {
+  int o[4];
+  DepthView::ProbeOffsets(inverse, u, v, o);
+  const int a = label_at(x + o[0], y + o[1]) == part ? 1 : 0;
+  const int b = label_at(x + o[2], y + o[3]) == part ? 1 : 0;
+  return static_cast<float>(a - b);
+}
+
+// A first-stage label image (CV_8UC1) read as ContextFeature's label_at: 0 outside.
+struct LabelView {
+  const std::uint8_t* data = nullptr;
+  std::ptrdiff_t step = 0;
+  int cols = 0, rows = 0;
+
+  LabelView() = default;
+  explicit LabelView(const cv::Mat& labels)
+      : data(labels.ptr<std::uint8_t>()),
+        step(static_cast<std::ptrdiff_t>(labels.step1())),
+        cols(labels.cols),
+        rows(labels.rows) {}
+  int operator()(int x, int y) const {
+    if (static_cast<unsigned>(x) >= static_cast<unsigned>(cols) ||
+        static_cast<unsigned>(y) >= static_cast<unsigned>(rows)) {
+      return 0;
+    }
+    return data[y * step + x];
   }
 };
 

@@ -81,5 +81,55 @@ TEST(ForestCommandsTest, TreesTrainedApartMergeIntoTheForestTrainedAtOnce) {
   EXPECT_FALSE(fs::exists(dir / "bad.model"));
 }
 
+// A second stage (--context-trees) trains after its first stage in one job, or on a
+// first stage taken from a model: the same bytes either way.
+TEST(ForestCommandsTest, ASecondStageTrainsOnItsFirstStageOrOnAGivenOne) {
+  const fs::path dir = sim::testing::FreshTempDir("forest_second_stage");
+  std::ofstream(dir / "set.yaml") << "seed: 6\nshapes: [default]\n";
+  ASSERT_EQ(RunHandloop("dataset --config " + (dir / "set.yaml").string() + " --count 6 --out " +
+                        (dir / "data").string())
+                .exit_code,
+            0);
+  const std::string data = " --data " + (dir / "data").string();
+  const std::string small =
+      " --max-depth 8 --pixels-per-image 200 --offsets-per-node 20 --far-clamp-mm 100";
+  Result result =
+      RunHandloop("train-forest" + data + small + " --trees 2 --context-trees 1 --out " +
+                  (dir / "two_stages.model").string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_THAT(result.output, HasSubstr("tree 2 (stage 1)"));
+  EXPECT_THAT(result.output, HasSubstr("3 tree(s) on 6 images"));
+  ASSERT_EQ(RunHandloop("train-forest" + data + small + " --trees 2 --out " +
+                        (dir / "first.model").string())
+                .exit_code,
+            0);
+  result = RunHandloop("train-forest" + data + small + " --first-stage " +
+                       (dir / "first.model").string() + " --context-trees 1 --out " +
+                       (dir / "given.model").string());
+  ASSERT_EQ(result.exit_code, 0) << result.output;
+  EXPECT_EQ(ReadText(dir / "given.model"), ReadText(dir / "two_stages.model"));
+
+  // eval-forest of the whole forest and of its first stage alone (the first model).
+  const auto accuracy = [&](const std::string& model, const std::string& flags) {
+    const Result eval = RunHandloop("eval-forest --model " + (dir / model).string() + data + flags);
+    EXPECT_EQ(eval.exit_code, 0) << eval.output;
+    return eval.output.substr(eval.output.find("hand-part accuracy"));
+  };
+  EXPECT_EQ(accuracy("two_stages.model", " --first-stage"), accuracy("first.model", ""));
+  EXPECT_NE(accuracy("two_stages.model", ""), accuracy("first.model", ""));
+
+  // Refused: a second stage as a --tree job, a first stage that reads depth otherwise.
+  result = RunHandloop("train-forest" + data + small + " --tree 2 --context-trees 1 --out " +
+                       (dir / "bad.model").string());
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.output, HasSubstr("a second stage trains in one job"));
+  result = RunHandloop("train-forest" + data + " --far-clamp-mm 50 --first-stage " +
+                       (dir / "first.model").string() + " --context-trees 1 --out " +
+                       (dir / "bad.model").string());
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_THAT(result.output, HasSubstr("first.model: its first stage reads depth"));
+  EXPECT_FALSE(fs::exists(dir / "bad.model"));
+}
+
 }  // namespace
 }  // namespace handloop::cli

@@ -59,5 +59,29 @@ TEST(ForestFeatureTest, TheFarClampCapsProbesBehindThePixel) {
   EXPECT_EQ(wide.Feature(20, 20, 400, 1.0f / 400, adjacent, adjacent + 2), 150 - 120);
 }
 
+TEST(ForestFeatureTest, TheContextFeatureReadsTheFirstStagesLabelsAsIndicators) {
+  // First-stage labels: 3 at the pixel (20, 20), 5 10 px right of it and 10 px below,
+  // 0 elsewhere.
+  cv::Mat labels(40, 40, CV_8UC1, cv::Scalar(0));
+  labels.at<std::uint8_t>(20, 20) = 3;
+  labels.at<std::uint8_t>(20, 30) = 5;
+  labels.at<std::uint8_t>(30, 20) = 5;
+  const LabelView view(labels);
+  const auto feature = [&](const float u[2], const float v[2], int part) {
+    return ContextFeature(20, 20, 1.0f / 400, u, v, part, view);
+  };
+  EXPECT_EQ(feature(kRight, kHere, 5), 1);   // [5 == 5] - [3 == 5]
+  EXPECT_EQ(feature(kRight, kHere, 3), -1);  // [5 == 3] - [3 == 3]
+  EXPECT_EQ(feature(kRight, kBelow, 5), 0);
+  EXPECT_EQ(feature(kLeft, kHere, 3), -1);
+  EXPECT_EQ(feature(kOutside, kBelow, 5), -1);  // outside the image reads 0
+  EXPECT_EQ(view(-1, 3), 0);
+  EXPECT_EQ(view(3, 40), 0);
+  // The offsets scale with 1 / d: at 200 mm, 4000 pixel-mm reach 20 px (outside).
+  EXPECT_EQ(ContextFeature(20, 20, 1.0f / 200, kRight, kHere, 3, view), -1);
+  const float adjacent[4] = {4000, 0, 0, 4000};
+  EXPECT_EQ(ContextFeature(20, 20, 1.0f / 400, adjacent, adjacent + 2, 5, view), 0);
+}
+
 }  // namespace
 }  // namespace handloop::tracker::internal
