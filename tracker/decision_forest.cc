@@ -77,6 +77,7 @@ void DecisionForest::AddTree(DecisionTree tree) {
   // count, so their sum in tree order is Distribution()'s average bit for bit.
   flat_nodes_.clear();
   flat_leaf_.clear();
+  flat_part_.clear();
   flat_leaves_.clear();
   roots_.clear();
   steps_.clear();
@@ -98,7 +99,6 @@ void DecisionForest::AddTree(DecisionTree tree) {
         std::copy(node.v, node.v + 2, flat.uv + 2);
         flat.threshold = IntegerThreshold(node.threshold);
         flat.next = base + node.left;
-        flat.part = node.part;
         for (const float o : flat.uv) reach = std::max(reach, std::abs(o));
         // Children come after their parents, so depth[i] is final here: the longest
         // path to node i, also where a damaged model lets two parents share a child
@@ -114,6 +114,7 @@ void DecisionForest::AddTree(DecisionTree tree) {
         deepest = std::max(deepest, depth[i]);
       }
       flat_nodes_.push_back(flat);
+      flat_part_.push_back(node.left >= 0 ? node.part : 0);
     }
     steps_.push_back(deepest);
     for (const auto& leaf : t.leaves) {
@@ -128,7 +129,7 @@ void DecisionForest::AddTree(DecisionTree tree) {
 
 size_t DecisionForest::MemoryBytes() const {
   size_t bytes = sizeof *this + flat_nodes_.capacity() * sizeof(FlatNode) +
-                 flat_leaf_.capacity() * sizeof(std::int32_t) +
+                 (flat_leaf_.capacity() + flat_part_.capacity()) * sizeof(std::int32_t) +
                  flat_leaves_.capacity() * sizeof(float) +
                  (roots_.capacity() + steps_.capacity()) * sizeof(std::int32_t);
   for (const DecisionTree& tree : trees_) {
@@ -180,12 +181,93 @@ std::uint8_t DecisionForest::ReferenceLabel(const internal::DepthView& view, int
   return static_cast<std::uint8_t>(best);
 }
 
-// The fast walk: the frame cleaned once into an image padded by border_ pixels of
-// background (a probe reads without a bounds check), kLanes pixels through a tree at
-// once for a fixed number of steps (their reads overlap; no branch on leaves), a
-// node's four offsets rounded as one SSE2 vector of ReferenceLabel()'s IEEE operations
-// and turned into two index offsets by one multiply-add. The same leaves, so the
-// same sums in the same order: the same labels.
+// The fast walk: kLanes pixels through a tree at once for a fixed number of steps
+// (their reads overlap; no branch on leaves), a node's four offsets rounded as one
+// SSE2 vector of ReferenceLabel()'s IEEE operations and turned into two index offsets
+// by one multiply-add; a second-stage node reads the label plane instead, as the
+// indicator of its part. The same leaves, so the same sums in the same order: the same
+// labels. Inlined into LabelBatch: as a call (GCC's .isra clone) it ran 16% slower
+// at 7% fewer instructions (BM_ForestInfer, interleaved runs; callgrind).
+template <bool kSecondStage>
+__attribute__((always_inline)) inline void DecisionForest::WalkBatch(
+    const internal::DepthView& view, const std::uint16_t* image, int width,
+    std::ptrdiff_t plane_size, const cv::Point* pixels, size_t count, std::uint8_t* labels) const {
+#if defined(__SSE2__)
+  const int border = border_;
+  const size_t first_tree = kSecondStage ? first_stage_trees_ : 0;
+  const size_t last_tree = kSecondStage ? trees_.size() : first_stage_trees_;
+  const __m128i stride =
+      _mm_setr_epi16(1, static_cast<short>(width), 1, static_cast<short>(width), 0, 0, 0, 0);
+  const __m128 sign = _mm_set1_ps(-0.0f), half = _mm_set1_ps(0.5f);
+  constexpr int kLanes = 16;
+  size_t i = 0;
+  while (i < count) {
+    const std::uint16_t* here[kLanes];  // the pixel in the depth plane
+    float inverse[kLanes];
+    int cap[kLanes];  // the deepest a probe reads: d + far_clamp_mm, or any depth
+    int slot[kLanes];
+    int lanes = 0;
+    for (; i < count && lanes < kLanes; ++i) {
+      labels[i] = 0;
+      if (!view.Foreground(pixels[i].x, pixels[i].y)) continue;
+      const float d = view.At(pixels[i].x, pixels[i].y);
+      here[lanes] =
+          image + static_cast<std::ptrdiff_t>(pixels[i].y + border) * width + pixels[i].x + border;
+      inverse[lanes] = 1.0f / d;
+      cap[lanes] = config_.far_clamp_mm > 0 ? static_cast<int>(d + config_.far_clamp_mm) : INT_MAX;
+      slot[lanes++] = static_cast<int>(i);
+    }
+    float sum[kLanes][kForestLabels] = {};
+    for (size_t t = first_tree; t < last_tree; ++t) {
+      std::int32_t index[kLanes];
+      for (int k = 0; k < lanes; ++k) index[k] = roots_[t];
+      for (int step = 0; step < steps_[t]; ++step) {
+        for (int k = 0; k < lanes; ++k) {
+          const FlatNode& node = flat_nodes_[index[k]];
+          const __m128 o = _mm_mul_ps(_mm_loadu_ps(node.uv), _mm_set1_ps(inverse[k]));
+          const __m128i r = _mm_cvttps_epi32(_mm_add_ps(o, _mm_or_ps(_mm_and_ps(o, sign), half)));
+          // (ux + uy * width, vx + vy * width) in the low two int32.
+          const __m128i offsets = _mm_madd_epi16(_mm_packs_epi32(r, r), stride);
+          int f;
+          if constexpr (!kSecondStage) {
+            const int a = std::min<int>(here[k][_mm_cvtsi128_si32(offsets)], cap[k]);
+            const int b =
+                std::min<int>(here[k][_mm_cvtsi128_si32(_mm_srli_si128(offsets, 4))], cap[k]);
+            f = a - b;
+          } else {
+            // Without a branch on the node's kind: the plane it reads, both responses,
+            // then the one it has.
+            const int part = flat_part_[index[k]];
+            const std::uint16_t* plane = here[k] + (part != 0 ? plane_size : 0);
+            const int a_raw = plane[_mm_cvtsi128_si32(offsets)];
+            const int b_raw = plane[_mm_cvtsi128_si32(_mm_srli_si128(offsets, 4))];
+            const int depth_f = std::min(a_raw, cap[k]) - std::min(b_raw, cap[k]);
+            const int context_f = (a_raw == part ? 1 : 0) - (b_raw == part ? 1 : 0);
+            f = part != 0 ? context_f : depth_f;
+          }
+          index[k] = node.next + (f < node.threshold ? 0 : 1);
+        }
+      }
+      for (int k = 0; k < lanes; ++k) {
+        const float* leaf =
+            &flat_leaves_[static_cast<size_t>(flat_leaf_[index[k]]) * kForestLabels];
+        for (int l = 0; l < kForestLabels; ++l) sum[k][l] += leaf[l];
+      }
+    }
+    for (int k = 0; k < lanes; ++k) {
+      int best = 0;
+      for (int l = 1; l < kForestLabels; ++l) best = sum[k][l] > sum[k][best] ? l : best;
+      labels[slot[k]] = static_cast<std::uint8_t>(best);
+    }
+  }
+#else
+  (void)view, (void)image, (void)width, (void)plane_size, (void)pixels, (void)count, (void)labels;
+#endif
+}
+
+// The frame cleaned once into planes padded by border_ pixels (a probe reads without
+// a bounds check): the depth, and with a second stage the first stage's labels; then
+// the fast walk of the output stage.
 void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, size_t count,
                                 std::uint8_t* labels) const {
   const internal::DepthView view = View(depth);
@@ -234,95 +316,18 @@ void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, s
       }
     }
     std::vector<std::uint8_t> found(foreground.size());
-    WalkBatch(view, padded.data(), width, plane_size, 0, foreground.data(), foreground.size(),
-              found.data());
+    WalkBatch<false>(view, padded.data(), width, plane_size, foreground.data(), foreground.size(),
+                     found.data());
     for (size_t i = 0; i < foreground.size(); ++i) {
       first_labels[static_cast<size_t>(foreground[i].y + border) * width + foreground[i].x +
                    border] = found[i];
     }
   }
-  WalkBatch(view, padded.data(), width, plane_size, stage, pixels, count, labels);
-}
-
-// The fast walk: kLanes pixels through a tree at once for a fixed number of steps
-// (their reads overlap; no branch on leaves), a node's four offsets rounded as one
-// SSE2 vector of ReferenceLabel()'s IEEE operations and turned into two index offsets
-// by one multiply-add; a second-stage node reads the label plane instead, as the
-// indicator of its part. The same leaves, so the same sums in the same order: the same
-// labels.
-void DecisionForest::WalkBatch(const internal::DepthView& view, const std::uint16_t* image,
-                               int width, std::ptrdiff_t plane_size, int stage,
-                               const cv::Point* pixels, size_t count, std::uint8_t* labels) const {
-#if defined(__SSE2__)
-  const int border = border_;
-  const size_t first_tree = stage == 0 ? 0 : first_stage_trees_;
-  const size_t last_tree = stage == 0 ? first_stage_trees_ : trees_.size();
-  const __m128i stride =
-      _mm_setr_epi16(1, static_cast<short>(width), 1, static_cast<short>(width), 0, 0, 0, 0);
-  const __m128 sign = _mm_set1_ps(-0.0f), half = _mm_set1_ps(0.5f);
-  constexpr int kLanes = 16;
-  size_t i = 0;
-  while (i < count) {
-    const std::uint16_t* here[kLanes];  // the pixel in the depth plane
-    float inverse[kLanes];
-    int cap[kLanes];  // the deepest a probe reads: d + far_clamp_mm, or any depth
-    int slot[kLanes];
-    int lanes = 0;
-    for (; i < count && lanes < kLanes; ++i) {
-      labels[i] = 0;
-      if (!view.Foreground(pixels[i].x, pixels[i].y)) continue;
-      const float d = view.At(pixels[i].x, pixels[i].y);
-      here[lanes] =
-          image + static_cast<std::ptrdiff_t>(pixels[i].y + border) * width + pixels[i].x + border;
-      inverse[lanes] = 1.0f / d;
-      cap[lanes] = config_.far_clamp_mm > 0 ? static_cast<int>(d + config_.far_clamp_mm) : INT_MAX;
-      slot[lanes++] = static_cast<int>(i);
-    }
-    float sum[kLanes][kForestLabels] = {};
-    for (size_t t = first_tree; t < last_tree; ++t) {
-      std::int32_t index[kLanes];
-      for (int k = 0; k < lanes; ++k) index[k] = roots_[t];
-      for (int step = 0; step < steps_[t]; ++step) {
-        for (int k = 0; k < lanes; ++k) {
-          const FlatNode& node = flat_nodes_[index[k]];
-          const __m128 o = _mm_mul_ps(_mm_loadu_ps(node.uv), _mm_set1_ps(inverse[k]));
-          const __m128i r = _mm_cvttps_epi32(_mm_add_ps(o, _mm_or_ps(_mm_and_ps(o, sign), half)));
-          // (ux + uy * width, vx + vy * width) in the low two int32.
-          const __m128i offsets = _mm_madd_epi16(_mm_packs_epi32(r, r), stride);
-          int f;
-          if (stage == 0) {
-            const int a = std::min<int>(here[k][_mm_cvtsi128_si32(offsets)], cap[k]);
-            const int b =
-                std::min<int>(here[k][_mm_cvtsi128_si32(_mm_srli_si128(offsets, 4))], cap[k]);
-            f = a - b;
-          } else {
-            // Without a branch on the node's kind: both readings, then the one it has.
-            const std::uint16_t* plane = here[k] + (node.part != 0 ? plane_size : 0);
-            const int a_raw = plane[_mm_cvtsi128_si32(offsets)];
-            const int b_raw = plane[_mm_cvtsi128_si32(_mm_srli_si128(offsets, 4))];
-            const int depth_f = std::min(a_raw, cap[k]) - std::min(b_raw, cap[k]);
-            const int context_f = (a_raw == node.part ? 1 : 0) - (b_raw == node.part ? 1 : 0);
-            f = node.part != 0 ? context_f : depth_f;
-          }
-          index[k] = node.next + (f < node.threshold ? 0 : 1);
-        }
-      }
-      for (int k = 0; k < lanes; ++k) {
-        const float* leaf =
-            &flat_leaves_[static_cast<size_t>(flat_leaf_[index[k]]) * kForestLabels];
-        for (int l = 0; l < kForestLabels; ++l) sum[k][l] += leaf[l];
-      }
-    }
-    for (int k = 0; k < lanes; ++k) {
-      int best = 0;
-      for (int l = 1; l < kForestLabels; ++l) best = sum[k][l] > sum[k][best] ? l : best;
-      labels[slot[k]] = static_cast<std::uint8_t>(best);
-    }
+  if (stage == 1) {
+    WalkBatch<true>(view, padded.data(), width, plane_size, pixels, count, labels);
+  } else {
+    WalkBatch<false>(view, padded.data(), width, plane_size, pixels, count, labels);
   }
-#else
-  (void)view, (void)image, (void)width, (void)plane_size, (void)stage, (void)pixels, (void)count,
-      (void)labels;
-#endif
 }
 
 internal::DepthView DecisionForest::View(const cv::Mat& depth) const {

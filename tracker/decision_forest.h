@@ -145,7 +145,6 @@ class DecisionForest {
     float uv[4];             // u[0], u[1], v[0], v[1]
     std::int32_t threshold;  // ceil(threshold): the responses are integers, same choices
     std::int32_t next;       // the left child (right: next + 1); a leaf: itself
-    std::int32_t part;       // ForestNode::part (read by second-stage walks only)
   };
   internal::DepthView View(const cv::Mat& depth) const;
   // The per-pixel reference: the trees of `stage` as trained, walked one pixel at a
@@ -157,10 +156,11 @@ class DecisionForest {
   // reference); the same labels.
   void LabelBatch(const cv::Mat& depth, const cv::Point* pixels, size_t count,
                   std::uint8_t* labels) const;
-  // The fast walk of the trees of `stage` over `count` pixels of the padded planes
+  // The fast walk of the trees of one stage over `count` pixels of the padded planes
   // (depth, then with a second stage the first stage's labels, plane_size apart).
+  template <bool kSecondStage>
   void WalkBatch(const internal::DepthView& view, const std::uint16_t* image, int width,
-                 std::ptrdiff_t plane_size, int stage, const cv::Point* pixels, size_t count,
+                 std::ptrdiff_t plane_size, const cv::Point* pixels, size_t count,
                  std::uint8_t* labels) const;
   int OutputStage() const { return HasSecondStage() ? 1 : 0; }
 
@@ -168,7 +168,10 @@ class DecisionForest {
   std::vector<DecisionTree> trees_;
   std::vector<FlatNode> flat_nodes_;
   std::vector<std::int32_t> flat_leaf_;  // per flat node: its leaf in flat_leaves_, or -1
-  std::vector<float> flat_leaves_;       // kForestLabels a leaf, divided by the tree count
+  // Per flat node: ForestNode::part, apart from the nodes so that a first-stage walk
+  // reads 24 bytes a node (28 measured 28% slower).
+  std::vector<std::int32_t> flat_part_;
+  std::vector<float> flat_leaves_;  // kForestLabels a leaf, divided by the tree count
   std::vector<std::int32_t> roots_;
   std::vector<std::int32_t> steps_;  // per tree: its deepest leaf's depth
   int first_stage_trees_ = 0;        // trees_[0, first_stage_trees_) are stage 0
