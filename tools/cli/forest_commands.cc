@@ -229,8 +229,9 @@ Command AddTrainForestCommand(CLI::App& parent) {
             }
             std::vector<tracker::ForestImage> items = LoadItems(options->data, options->images);
             const size_t loaded = items.size();
-            // The second stage's own items: trained on the first stage's labels of images
-            // it was not trained on, as it will see them at inference.
+            // With --context-share S the last S of the items train the second stage only,
+            // on first-stage labels of images the first stage never saw; else (S = 0)
+            // both stages train on every item.
             const size_t first_stage_items =
                 options->context_trees > 0
                     ? std::max<size_t>(1, static_cast<size_t>(std::llround(
@@ -288,12 +289,14 @@ Command AddTrainForestCommand(CLI::App& parent) {
             }
             const double seconds =
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+            const int trained =
+                (options->first_stage.empty() ? last - first : 0) + options->context_trees;
             WriteForest(forest, options->out);
             std::printf(
                 "train-forest: %d tree(s) on %zu images in %.1f s into %s (%zu bytes; %zu bytes "
                 "in memory)\n",
-                last - first + options->context_trees, loaded, seconds, options->out.c_str(),
-                forest.Serialize().size(), forest.MemoryBytes());
+                trained, loaded, seconds, options->out.c_str(), forest.Serialize().size(),
+                forest.MemoryBytes());
             return kExitOk;
           }};
 }
