@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <opencv2/imgproc.hpp>
 
+#include "tests/tracker/forest_test_scenes.h"
 #include "tracker/decision_forest.h"
 
 namespace handloop::tracker {
@@ -17,20 +18,9 @@ using ::testing::HasSubstr;
 // by how far a pixel is from the bar's ends), in front of a wall 40 mm behind over the
 // image's left half (foreground the trees must tell from the bar).
 ForestImage BarScene(double depth_mm, int centre_x, int centre_y) {
-  ForestImage image{cv::Mat(240, 320, CV_16UC1, cv::Scalar(0)),
-                    cv::Mat(240, 320, CV_8UC1, cv::Scalar(0)), cv::Mat()};
+  ForestImage image = testing::EmptyForestImage();
   image.depth(cv::Rect(0, 0, 160, 240)).setTo(depth_mm + 40);
-  const double px_per_mm = 224.5 / depth_mm;
-  const int half_width = static_cast<int>(std::lround(45 * px_per_mm));
-  const int half_height = static_cast<int>(std::lround(12 * px_per_mm));
-  for (int y = centre_y - half_height; y <= centre_y + half_height; ++y) {
-    for (int x = centre_x - half_width; x <= centre_x + half_width; ++x) {
-      if (x < 0 || y < 0 || x >= 320 || y >= 240) continue;
-      image.depth.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(depth_mm);
-      const int sixth = (x - (centre_x - half_width)) * 6 / (2 * half_width + 1);
-      image.labels.at<std::uint8_t>(y, x) = static_cast<std::uint8_t>(1 + sixth);
-    }
-  }
+  testing::DrawBar(&image, depth_mm, centre_x, centre_y, 6);
   return image;
 }
 

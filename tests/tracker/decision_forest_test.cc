@@ -9,6 +9,8 @@
 #include <limits>
 #include <opencv2/imgproc.hpp>
 
+#include "tests/tracker/forest_test_scenes.h"
+
 namespace handloop::tracker {
 namespace {
 
@@ -19,19 +21,9 @@ using ::testing::HasSubstr;
 // on the geometry around a pixel, in millimetres: the depth-invariant features see it
 // the same at any distance.
 ForestImage Scene(double depth_mm, int centre_x, int centre_y) {
-  ForestImage image{cv::Mat(240, 320, CV_16UC1, cv::Scalar(0)),
-                    cv::Mat(240, 320, CV_8UC1, cv::Scalar(0)), cv::Mat()};
-  const double px_per_mm = 224.5 / depth_mm;
-  const int half_width = static_cast<int>(std::lround(45 * px_per_mm));
-  const int half_height = static_cast<int>(std::lround(12 * px_per_mm));
-  for (int y = centre_y - half_height; y <= centre_y + half_height; ++y) {
-    for (int x = centre_x - half_width; x <= centre_x + half_width; ++x) {
-      if (x < 0 || y < 0 || x >= 320 || y >= 240) continue;
-      image.depth.at<std::uint16_t>(y, x) = static_cast<std::uint16_t>(depth_mm);
-      const double third = (x - (centre_x - half_width)) / (2.0 * half_width + 1);
-      image.labels.at<std::uint8_t>(y, x) = third < 1.0 / 3 ? 1 : third < 2.0 / 3 ? 2 : 3;
-    }
-  }
+  ForestImage image = testing::EmptyForestImage();
+  const double px_per_mm = testing::PixelsPerMm(depth_mm);
+  const int half_height = testing::DrawBar(&image, depth_mm, centre_x, centre_y, 3);
   const int disc_y = centre_y - half_height - static_cast<int>(std::lround(20 * px_per_mm));
   const int radius = static_cast<int>(std::lround(8 * px_per_mm));
   cv::circle(image.depth, {centre_x, disc_y}, radius, cv::Scalar(depth_mm - 10), cv::FILLED);
