@@ -169,9 +169,9 @@ class DecisionForest {
   std::vector<FlatNode> flat_nodes_;
   std::vector<std::int32_t> flat_leaf_;  // per flat node: its leaf in flat_leaves_, or -1
   // Per flat node: ForestNode::part, apart from the nodes so that a first-stage walk
-  // reads 24 bytes a node (28 measured 28% slower).
+  // reads 24 bytes a node (with the part in them, 28 bytes, it ran about 10% slower).
   std::vector<std::int32_t> flat_part_;
-  std::vector<float> flat_leaves_;  // kForestLabels a leaf, divided by the tree count
+  std::vector<float> flat_leaves_;  // kForestLabels a leaf, divided by its stage's tree count
   std::vector<std::int32_t> roots_;
   std::vector<std::int32_t> steps_;  // per tree: its deepest leaf's depth
   int first_stage_trees_ = 0;        // trees_[0, first_stage_trees_) are stage 0
