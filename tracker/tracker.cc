@@ -234,7 +234,7 @@ struct Tracker::State {
     std::vector<Particle> particles =
         ExtrapolatedParticles(previous, before_previous, config.particles, frames);
     if (forest) {
-      const int guided = std::min<int>(config.detection.guided_particles, particles.size() - 1);
+      const int guided = std::min<int>(config.detection.guided_particles, particles.size());
       for (int i = static_cast<int>(particles.size()) - guided;
            i < static_cast<int>(particles.size()); ++i) {
         particles[i].energy = ParticleEnergy::kDetectionGuided;

@@ -269,10 +269,10 @@ void ValidateTrackerConfig(const TrackerConfig& config) {
     fail("fit_min_scale must be below fit_max_scale");
   }
   if (config.detection.mode == TrackerMode::kLateFusion &&
-      config.detection.guided_particles >= config.particles.count) {
-    fail("late_fusion keeps at least one depth-only particle: guided_particles (" +
-         std::to_string(config.detection.guided_particles) + ") must be below particles (" +
-         std::to_string(config.particles.count) + ")");
+      config.detection.guided_particles > config.particles.count) {
+    fail("guided_particles (" + std::to_string(config.detection.guided_particles) +
+         ") must be at most particles (" + std::to_string(config.particles.count) +
+         "); equal to it, no particle is depth-only (the guided energy alone, an ablation)");
   }
 }
 

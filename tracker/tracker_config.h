@@ -77,8 +77,9 @@ struct DetectionConfig {
   // default forest).
   std::string forest_path;
   double radius_of_influence_mm = 200.0;  // R_i of the label factor
-  // Particles on the detection-guided energy, the last ones of the frame's set; at
-  // least one particle stays depth-only.
+  // Particles on the detection-guided energy, the last ones of the frame's set. The
+  // paper keeps at least one depth-only; all of them guided is the guided energy alone
+  // (an ablation: tracker/README.md, "Late fusion").
   int guided_particles = 1;
   // A guided particle then runs this many iterations on the depth-only energy (not in
   // the paper, tracker/README.md "Late fusion"): the label factor's wide depth support

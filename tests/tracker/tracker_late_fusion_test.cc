@@ -102,11 +102,35 @@ TEST(TrackerLateFusionTest, NeedsAForestThatLoads) {
   { std::ofstream(path, std::ios::binary) << bytes; }
   EXPECT_EQ(MessageOf(config), "(accepted)");
   EXPECT_EQ(LoadDecisionForest(path)->Serialize(), bytes);
-  std::remove(path.c_str());
 
-  // One particle leaves none for the depth-only energy.
+  // More guided particles than particles; as many is the guided energy alone.
   config.particles.count = 1;
-  EXPECT_THAT(MessageOf(config), HasSubstr("guided_particles"));
+  config.detection.guided_particles = 2;
+  EXPECT_THAT(MessageOf(config), HasSubstr("guided_particles (2) must be at most particles (1)"));
+  config.detection.guided_particles = 1;
+  EXPECT_EQ(MessageOf(config), "(accepted)");
+  std::remove(path.c_str());
+}
+
+// Every particle guided (the ablation of the guided energy alone): the guided particle
+// wins every tracked frame, and the labels steer the pose (it differs from depth-only).
+TEST(TrackerLateFusionTest, AllParticlesGuidedIsTheGuidedEnergyAlone) {
+  TrackerConfig all_guided = LateFusion(1, 1);
+  all_guided.detection.guided_particles = 1;
+  Tracker guided(CameraIntrinsics(), all_guided, SmallTestForest());
+  TrackerConfig depth_config = LateFusion(1, 1);
+  depth_config.detection.mode = TrackerMode::kDepthOnly;
+  Tracker depth_only(CameraIntrinsics(), depth_config, nullptr);
+  int differ = 0;
+  for (size_t i = 0; i < Motion().depth.size(); ++i) {
+    const TrackResult a = guided.Track(Motion().depth[i], i / 60.0);
+    const TrackResult b = depth_only.Track(Motion().depth[i], i / 60.0);
+    if (i > 0 && a.status == TrackingStatus::kTracking) {
+      EXPECT_TRUE(a.guided_winner) << i;
+    }
+    differ += a.keypoints != b.keypoints ? 1 : 0;
+  }
+  EXPECT_GT(differ, 0);
 }
 
 }  // namespace
