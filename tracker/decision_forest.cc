@@ -58,6 +58,21 @@ void CheckTreeIsSafe(const DecisionTree& tree) {
   }
 }
 
+// The pixels of depth in the working volume [low, high] (DepthView::Foreground), in
+// row order.
+std::vector<cv::Point> ForegroundPixels(const cv::Mat& depth, float low, float high) {
+  std::vector<cv::Point> pixels;
+  pixels.reserve(depth.total() / 4);
+  for (int y = 0; y < depth.rows; ++y) {
+    const std::uint16_t* row = depth.ptr<std::uint16_t>(y);
+    for (int x = 0; x < depth.cols; ++x) {
+      const float z = row[x];  // DepthView::At()'s test
+      if (!(z < low || z > high)) pixels.emplace_back(x, y);
+    }
+  }
+  return pixels;
+}
+
 }  // namespace
 
 void DecisionForest::AddTree(DecisionTree tree) {
@@ -70,9 +85,8 @@ void DecisionForest::AddTree(DecisionTree tree) {
     throw std::invalid_argument("forest tree " + std::to_string(tree.index) +
                                 ": a second-stage tree without first-stage trees");
   }
+  first_stage_trees_ += tree.stage == 0 ? 1 : 0;  // the first stage comes first
   trees_.push_back(std::move(tree));
-  first_stage_trees_ = 0;
-  for (const DecisionTree& t : trees_) first_stage_trees_ += t.stage == 0 ? 1 : 0;
   // The flat copy: every tree's nodes in one array, leaves pre-divided by the tree
   // count, so their sum in tree order is Distribution()'s average bit for bit.
   flat_nodes_.clear();
@@ -306,28 +320,21 @@ void DecisionForest::LabelBatch(const cv::Mat& depth, const cv::Point* pixels, s
       row[x] = in[x] == 0 ? hole : z < low || z > high ? background : in[x];
     }
   }
-  if (stage == 1) {
-    std::uint16_t* first_labels = padded.data() + plane_size;
-    std::fill(first_labels, first_labels + plane_size, std::uint16_t{0});
-    std::vector<cv::Point> foreground;
-    for (int y = 0; y < depth.rows; ++y) {
-      for (int x = 0; x < depth.cols; ++x) {
-        if (view.Foreground(x, y)) foreground.emplace_back(x, y);
-      }
-    }
-    std::vector<std::uint8_t> found(foreground.size());
-    WalkBatch<false>(view, padded.data(), width, plane_size, foreground.data(), foreground.size(),
-                     found.data());
-    for (size_t i = 0; i < foreground.size(); ++i) {
-      first_labels[static_cast<size_t>(foreground[i].y + border) * width + foreground[i].x +
-                   border] = found[i];
-    }
-  }
-  if (stage == 1) {
-    WalkBatch<true>(view, padded.data(), width, plane_size, pixels, count, labels);
-  } else {
+  if (stage == 0) {
     WalkBatch<false>(view, padded.data(), width, plane_size, pixels, count, labels);
+    return;
   }
+  std::uint16_t* first_labels = padded.data() + plane_size;
+  std::fill(first_labels, first_labels + plane_size, std::uint16_t{0});
+  const std::vector<cv::Point> foreground = ForegroundPixels(depth, low, high);
+  std::vector<std::uint8_t> found(foreground.size());
+  WalkBatch<false>(view, padded.data(), width, plane_size, foreground.data(), foreground.size(),
+                   found.data());
+  for (size_t i = 0; i < foreground.size(); ++i) {
+    first_labels[static_cast<size_t>(foreground[i].y + border) * width + foreground[i].x + border] =
+        found[i];
+  }
+  WalkBatch<true>(view, padded.data(), width, plane_size, pixels, count, labels);
 }
 
 internal::DepthView DecisionForest::View(const cv::Mat& depth) const {
@@ -361,16 +368,8 @@ cv::Mat DecisionForest::Classify(const cv::Mat& depth) const {
   View(depth);  // refuses another type
   cv::Mat labels(depth.size(), CV_8UC1, cv::Scalar(0));
   if (trees_.empty()) return labels;
-  std::vector<cv::Point> pixels;
-  pixels.reserve(depth.total() / 4);
-  const float low = config_.min_depth_mm, high = config_.max_depth_mm;
-  for (int y = 0; y < depth.rows; ++y) {
-    const std::uint16_t* row = depth.ptr<std::uint16_t>(y);
-    for (int x = 0; x < depth.cols; ++x) {
-      const float z = row[x];  // DepthView::At()'s test
-      if (!(z < low || z > high)) pixels.emplace_back(x, y);
-    }
-  }
+  const std::vector<cv::Point> pixels =
+      ForegroundPixels(depth, config_.min_depth_mm, config_.max_depth_mm);
   std::vector<std::uint8_t> found(pixels.size());
   LabelBatch(depth, pixels.data(), pixels.size(), found.data());
   for (size_t i = 0; i < pixels.size(); ++i) labels.at<std::uint8_t>(pixels[i]) = found[i];
