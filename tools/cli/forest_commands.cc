@@ -2,7 +2,6 @@
 // (tracker/decision_forest.h) trained on a finalized dataset (sim/DATASET.md), one tree
 // per job if wanted, merged, and evaluated per pixel.
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -12,12 +11,12 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 #include <optional>
-#include <thread>
 
 #include "sim/input_error.h"
 #include "sim/png_files.h"
 #include "sim/preview.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/parallel_runs.h"
 #include "tools/cli/text_files.h"
 #include "tracker/decision_forest.h"
 
@@ -227,6 +226,25 @@ Command AddTrainForestCommand(CLI::App& parent) {
                   "--tree with --context-trees: a second stage trains in one job, after its "
                   "first stage");
             }
+            // A given first stage is checked before the items load (they can be GBs).
+            std::optional<tracker::DecisionForest> given;
+            if (!options->first_stage.empty()) {
+              if (options->context_trees == 0) {
+                throw sim::InputError("--first-stage needs --context-trees");
+              }
+              given = ReadForest(options->first_stage).FirstStage();
+              // What inference reads of the config must agree; the training settings
+              // (depth, pixels, candidates) may differ between the stages.
+              const tracker::ForestTrainingConfig& theirs = given->config();
+              const tracker::ForestTrainingConfig& ours = options->config;
+              if (theirs.min_depth_mm != ours.min_depth_mm ||
+                  theirs.max_depth_mm != ours.max_depth_mm || theirs.hole_mm != ours.hole_mm ||
+                  theirs.far_clamp_mm != ours.far_clamp_mm) {
+                throw sim::InputError(options->first_stage +
+                                      ": its first stage reads depth with another working "
+                                      "volume, hole value or far clamp than this command");
+              }
+            }
             std::vector<tracker::ForestImage> items = LoadItems(options->data, options->images);
             const size_t loaded = items.size();
             // With --context-share S the last S of the items train the second stage only,
@@ -252,38 +270,16 @@ Command AddTrainForestCommand(CLI::App& parent) {
                           forest.trees().back().nodes.size(), forest.trees().back().leaves.size());
               std::fflush(stdout);  // progress in a log file too
             };
-            if (!options->first_stage.empty()) {
-              if (options->context_trees == 0) {
-                throw sim::InputError("--first-stage needs --context-trees");
-              }
-              const tracker::DecisionForest given = ReadForest(options->first_stage).FirstStage();
-              // What inference reads of the config must agree; the training settings
-              // (depth, pixels, candidates) may differ between the stages.
-              const tracker::ForestTrainingConfig& theirs = given.config();
-              const tracker::ForestTrainingConfig& ours = options->config;
-              if (theirs.min_depth_mm != ours.min_depth_mm ||
-                  theirs.max_depth_mm != ours.max_depth_mm || theirs.hole_mm != ours.hole_mm ||
-                  theirs.far_clamp_mm != ours.far_clamp_mm) {
-                throw sim::InputError(options->first_stage +
-                                      ": its first stage reads depth with another working "
-                                      "volume, hole value or far clamp than this command");
-              }
-              for (const tracker::DecisionTree& tree : given.trees()) forest.AddTree(tree);
+            if (given) {
+              for (const tracker::DecisionTree& tree : given->trees()) forest.AddTree(tree);
             } else {
               for (int tree = first; tree < last; ++tree) train(tree, 0);
             }
             if (options->context_trees > 0) {
               // The first stage's labels of every training image, as inference makes them.
-              std::atomic<size_t> next{0};
-              const auto worker = [&] {
-                for (size_t i = next++; i < second_items.size(); i = next++) {
-                  second_items[i].first_stage = forest.Classify(second_items[i].depth);
-                }
-              };
-              std::vector<std::thread> pool;
-              for (int t = 1; t < options->config.threads; ++t) pool.emplace_back(worker);
-              worker();
-              for (std::thread& thread : pool) thread.join();
+              RunInParallel(second_items.size(), options->config.threads, [&](size_t i) {
+                second_items[i].first_stage = forest.Classify(second_items[i].depth);
+              });
               const int first_context = static_cast<int>(forest.trees().size());
               for (int k = 0; k < options->context_trees; ++k) train(first_context + k, 1);
             }
@@ -369,16 +365,8 @@ Command AddEvalForestCommand(CLI::App& parent) {
         const tracker::DecisionForest forest = options->first_stage ? model.FirstStage() : model;
         const std::vector<tracker::ForestImage> items = LoadItems(options->data, options->images);
         std::vector<cv::Mat> predicted(items.size());
-        std::atomic<size_t> next{0};
-        const auto worker = [&] {
-          for (size_t i = next++; i < items.size(); i = next++) {
-            predicted[i] = forest.Classify(items[i].depth);
-          }
-        };
-        std::vector<std::thread> pool;
-        for (int t = 1; t < options->threads; ++t) pool.emplace_back(worker);
-        worker();
-        for (std::thread& thread : pool) thread.join();
+        RunInParallel(items.size(), options->threads,
+                      [&](size_t i) { predicted[i] = forest.Classify(items[i].depth); });
         const Confusion confusion = Count(forest, items, predicted);
         PrintConfusion(confusion, items.size(), forest.config());
         for (size_t i = 0; i < items.size() && !options->overlays.empty() && i < 4; ++i) {
