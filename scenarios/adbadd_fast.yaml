@@ -26,12 +26,12 @@ motion:
     - {dofs: [thumb_cmc_flex], amplitude_deg: 28, frequency_hz: 3.6, phase_deg: 180, start_s: 0.2, ramp_s: 0.3}
     - {dofs: [thumb_cmc_abd], amplitude_deg: 8, frequency_hz: 3.6, start_s: 0.2, ramp_s: 0.3}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 12.29 mm, 78.3% of frames under 20 mm, 0 frames lost, 365121 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 12.29 mm, 78.3% of frames under 20 mm, 0 frames lost, 365634 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 14.1}
   pct_frames_tip_error_below_mm.20: {min: 73.3}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 419890}
+  counters_per_frame_mean.gaussian_pairs: {max: 420480}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

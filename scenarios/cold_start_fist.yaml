@@ -18,12 +18,12 @@ motion:
     - {t: 1.9, pose: fist}
     - {t: 2.6, pose: open}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 14.80 mm, 74.4% of frames under 20 mm, 0 frames lost, 371008 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 14.80 mm, 74.4% of frames under 20 mm, 0 frames lost, 371145 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 16.8}
   pct_frames_tip_error_below_mm.20: {min: 69.4}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 426660}
+  counters_per_frame_mean.gaussian_pairs: {max: 426817}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

@@ -22,12 +22,12 @@ motion:
   oscillate:
     - {dofs: [index, middle], amplitude_deg: 12, frequency_hz: 0.8, start_s: 0.2}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 56.16 mm, 25.0% of frames under 20 mm, 11 frames lost, 375563 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 31.27 mm, 63.8% of frames under 20 mm, 11 frames lost, 370286 pairs per frame.
 criteria:
-  tip_error_mm_mean: {max: 62.3}
-  pct_frames_tip_error_below_mm.20: {min: 20.0}
+  tip_error_mm_mean: {max: 35.0}
+  pct_frames_tip_error_below_mm.20: {min: 58.7}
   frames_lost: {max: 13}
-  counters_per_frame_mean.gaussian_pairs: {max: 431898}
+  counters_per_frame_mean.gaussian_pairs: {max: 425830}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

@@ -22,12 +22,12 @@ motion:
     - {t: 3.2, pose: tiger_grasp, position_mm: [20, 65, 385]}
     - {t: 3.9, pose: relaxed}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 15.83 mm, 77.9% of frames under 20 mm, 0 frames lost, 345918 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 15.83 mm, 77.9% of frames under 20 mm, 0 frames lost, 342847 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 18.0}
   pct_frames_tip_error_below_mm.20: {min: 72.9}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 397806}
+  counters_per_frame_mean.gaussian_pairs: {max: 394274}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

@@ -21,12 +21,12 @@ motion:
   leave_view:
     - {start_s: 1.0, duration_s: 1.8, transition_s: 0.4, direction: right, distance_mm: 500}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 83.14 mm, 30.4% of frames under 20 mm, 80 frames lost, 247750 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 77.72 mm, 50.8% of frames under 20 mm, 80 frames lost, 249895 pairs per frame.
 criteria:
-  tip_error_mm_mean: {max: 92.0}
-  pct_frames_tip_error_below_mm.20: {min: 25.4}
+  tip_error_mm_mean: {max: 86.0}
+  pct_frames_tip_error_below_mm.20: {min: 45.8}
   frames_lost: {max: 82}
-  counters_per_frame_mean.gaussian_pairs: {max: 284913}
+  counters_per_frame_mean.gaussian_pairs: {max: 287380}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

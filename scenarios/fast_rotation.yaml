@@ -20,12 +20,12 @@ motion:
   rotate:
     - {axis: y, deg_per_s: 420, start_s: 0.4, end_s: 2.6, ramp_s: 0.2}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 56.46 mm, 29.4% of frames under 20 mm, 0 frames lost, 312774 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 41.85 mm, 33.9% of frames under 20 mm, 0 frames lost, 309733 pairs per frame.
 criteria:
-  tip_error_mm_mean: {max: 62.7}
-  pct_frames_tip_error_below_mm.20: {min: 24.4}
+  tip_error_mm_mean: {max: 46.6}
+  pct_frames_tip_error_below_mm.20: {min: 28.8}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 359691}
+  counters_per_frame_mean.gaussian_pairs: {max: 356194}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

@@ -31,12 +31,12 @@ motion:
     - {t: 2.6, pose: count_2}
     - {t: 2.76, pose: count_1}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 27.38 mm, 33.3% of frames under 20 mm, 0 frames lost, 366690 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 27.38 mm, 33.3% of frames under 20 mm, 0 frames lost, 369612 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 30.7}
   pct_frames_tip_error_below_mm.20: {min: 28.3}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 421694}
+  counters_per_frame_mean.gaussian_pairs: {max: 425055}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

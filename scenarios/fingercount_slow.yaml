@@ -21,12 +21,12 @@ motion:
     - {t: 2.7, pose: count_4}
     - {t: 3.2, pose: count_3}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 18.86 mm, 61.8% of frames under 20 mm, 0 frames lost, 369479 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 18.86 mm, 61.8% of frames under 20 mm, 0 frames lost, 374720 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 21.3}
   pct_frames_tip_error_below_mm.20: {min: 56.7}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 424901}
+  counters_per_frame_mean.gaussian_pairs: {max: 430928}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

@@ -27,12 +27,12 @@ motion:
     - {t: 2.62, pose: fist}
     - {t: 2.84, pose: open}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 30.64 mm, 15.6% of frames under 20 mm, 0 frames lost, 356743 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 32.34 mm, 16.7% of frames under 20 mm, 0 frames lost, 360383 pairs per frame.
 criteria:
-  tip_error_mm_mean: {max: 34.2}
-  pct_frames_tip_error_below_mm.20: {min: 10.5}
+  tip_error_mm_mean: {max: 36.1}
+  pct_frames_tip_error_below_mm.20: {min: 11.6}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 410255}
+  counters_per_frame_mean.gaussian_pairs: {max: 414441}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

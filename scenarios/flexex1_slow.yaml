@@ -19,12 +19,12 @@ motion:
     - {t: 2.0, pose: fist}
     - {t: 2.6, pose: open}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 9.69 mm, 93.8% of frames under 20 mm, 0 frames lost, 369526 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 9.69 mm, 93.8% of frames under 20 mm, 0 frames lost, 371553 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 11.2}
   pct_frames_tip_error_below_mm.20: {min: 88.7}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 424955}
+  counters_per_frame_mean.gaussian_pairs: {max: 427287}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

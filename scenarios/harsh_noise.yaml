@@ -23,12 +23,12 @@ motion:
   oscillate:
     - {dofs: [global_tx], amplitude_mm: 25, frequency_hz: 0.5, start_s: 0.2}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 9.63 mm, 100.0% of frames under 20 mm, 0 frames lost, 421203 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 9.63 mm, 100.0% of frames under 20 mm, 0 frames lost, 423331 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 11.1}
   pct_frames_tip_error_below_mm.20: {min: 95.0}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 484384}
+  counters_per_frame_mean.gaussian_pairs: {max: 486831}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

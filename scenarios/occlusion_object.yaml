@@ -24,12 +24,12 @@ motion:
     - {t: 2.6, pose: relaxed}
     - {t: 3.4, pose: open}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 51.68 mm, 76.7% of frames under 20 mm, 13 frames lost, 425171 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 51.68 mm, 76.7% of frames under 20 mm, 13 frames lost, 424144 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 57.4}
   pct_frames_tip_error_below_mm.20: {min: 71.6}
   frames_lost: {max: 15}
-  counters_per_frame_mean.gaussian_pairs: {max: 488948}
-  tracker_ms_p95: {max: 33}  # wall clock: reported, optional
+  counters_per_frame_mean.gaussian_pairs: {max: 487766}
+  tracker_ms_p95: {max: 29}  # wall clock: reported, optional
 expect: pass

@@ -20,12 +20,12 @@ motion:
     - {dofs: [rotation], sigma_deg: 20, correlation_s: 0.18, start_s: 0.2, ramp_s: 0.3}
     - {dofs: [position], sigma_mm: 30, correlation_s: 0.25, start_s: 0.2, ramp_s: 0.3}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 19.38 mm, 51.1% of frames under 20 mm, 0 frames lost, 339406 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 19.38 mm, 51.1% of frames under 20 mm, 0 frames lost, 341089 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 21.9}
   pct_frames_tip_error_below_mm.20: {min: 46.1}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 390318}
+  counters_per_frame_mean.gaussian_pairs: {max: 392253}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

@@ -20,12 +20,12 @@ motion:
     - {dofs: [rotation], sigma_deg: 12, correlation_s: 0.8, start_s: 0.2, ramp_s: 0.3}
     - {dofs: [position], sigma_mm: 20, correlation_s: 0.8, start_s: 0.2, ramp_s: 0.3}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 8.18 mm, 100.0% of frames under 20 mm, 0 frames lost, 328764 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 8.18 mm, 100.0% of frames under 20 mm, 0 frames lost, 329153 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 9.5}
   pct_frames_tip_error_below_mm.20: {min: 95.0}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 378079}
+  counters_per_frame_mean.gaussian_pairs: {max: 378526}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

@@ -20,11 +20,11 @@ motion:
     - {t: 2.6, pose: relaxed, rotation_deg: [0, -65, 0]}
     - {t: 3.2, pose: open, rotation_deg: [0, -75, 0]}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 82.89 mm, 0.0% of frames under 20 mm, 0 frames lost, 297881 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 84.05 mm, 0.0% of frames under 20 mm, 0 frames lost, 298074 pairs per frame.
 criteria:
-  tip_error_mm_mean: {max: 91.7}
+  tip_error_mm_mean: {max: 93.0}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 342563}
+  counters_per_frame_mean.gaussian_pairs: {max: 342786}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

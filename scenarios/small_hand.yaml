@@ -25,12 +25,12 @@ motion:
 tracker:
   fit_hand_shape: true
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 6.47 mm, 100.0% of frames under 20 mm, 0 frames lost, 316440 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 6.47 mm, 100.0% of frames under 20 mm, 0 frames lost, 316616 pairs per frame.
 criteria:
   tip_error_mm_mean: {max: 7.7}
   pct_frames_tip_error_below_mm.20: {min: 95.0}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 363907}
+  counters_per_frame_mean.gaussian_pairs: {max: 364109}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

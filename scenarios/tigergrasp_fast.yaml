@@ -31,12 +31,12 @@ motion:
     - {t: 2.75, pose: tiger_grasp}
     - {t: 2.92, pose: open}
 # Set from what the default tracker (late fusion, 3 particles, 10 iterations)
-# measured on 2026-12-14 with a small margin, so a regression fails: tip error mean
-# 28.72 mm, 28.9% of frames under 20 mm, 0 frames lost, 337057 pairs per frame.
+# measured on 2026-12-15 with a small margin, so a regression fails: tip error mean
+# 28.40 mm, 25.6% of frames under 20 mm, 0 frames lost, 337983 pairs per frame.
 criteria:
-  tip_error_mm_mean: {max: 32.1}
-  pct_frames_tip_error_below_mm.20: {min: 23.8}
+  tip_error_mm_mean: {max: 31.8}
+  pct_frames_tip_error_below_mm.20: {min: 20.5}
   frames_lost: {max: 2}
-  counters_per_frame_mean.gaussian_pairs: {max: 387616}
+  counters_per_frame_mean.gaussian_pairs: {max: 388681}
   tracker_ms_p95: {max: 20}  # wall clock: reported, optional
 expect: pass

@@ -28,7 +28,7 @@ struct QuadLabelStats {
 // votes_per_side > 0 samples a quad wider than that on a votes_per_side^2 lattice of
 // its pixels (the centre pixel of each cell) instead of voting every pixel: the vote
 // of a quad, whose depth range is below epsilon_c, rarely needs them all, and the
-// forest is the frame's costliest step (tracker/README.md, "Late fusion"). A quad none
+// forest is the frame's costliest step (tracker/LATE_FUSION.md). A quad none
 // of whose sampled pixels is valid votes with all of its pixels. 0: every pixel.
 QuadLabelStats LabelQuads(const DecisionForest& forest, const cv::Mat& depth,
                           const cv::Mat& filtered, std::vector<ImageGaussian>* gaussians,

@@ -92,6 +92,9 @@ struct Tracker::State {
   bool lost = true;  // initialize on the next frame with a blob
   int bad_frames = 0;
   Pose previous = Pose::Zero(), before_previous = Pose::Zero();
+  // Where the guided particles start and what their smoothness looks back on: the
+  // winner's last poses, or with guided_own_track the best guided particle's.
+  Pose guided_previous = Pose::Zero(), guided_before_previous = Pose::Zero();
   bool fitted = false;
   std::vector<HandFitFrame> fit_frames;
 
@@ -171,26 +174,32 @@ struct Tracker::State {
   // each with its depth-only energy (a guided particle's is evaluated at its end).
   std::vector<OptimizerResult> OptimizeParticles(const std::vector<Particle>& particles) {
     std::vector<OptimizerResult> results(particles.size());
-    for (std::vector<Energy>* set : {&energies, &guided_energies}) {
-      for (Energy& energy : *set) energy.smoothness().SetHistory(previous, before_previous);
+    for (Energy& energy : energies) energy.smoothness().SetHistory(previous, before_previous);
+    for (Energy& energy : guided_energies) {
+      energy.smoothness().SetHistory(guided_previous, guided_before_previous);
     }
     const auto run = [&](size_t worker) {
       for (size_t i = worker; i < particles.size(); i += energies.size()) {
+        Energy& depth_only = energies[worker];
         if (particles[i].energy == ParticleEnergy::kDepthOnly) {
-          results[i] = MaximizeEnergy(energies[worker], particles[i].start, config.optimizer);
+          results[i] = MaximizeEnergy(depth_only, particles[i].start, config.optimizer);
           continue;
         }
+        // A guided particle is refined and scored on the depth-only energy with its own
+        // track's smoothness (the winner's, unless guided_own_track).
+        depth_only.smoothness().SetHistory(guided_previous, guided_before_previous);
         const OptimizerResult guided =
             MaximizeEnergy(*Guided(worker), particles[i].start, config.optimizer);
         if (config.detection.guided_refine_iterations > 0) {
           OptimizerConfig refine = config.optimizer;
           refine.iterations = config.detection.guided_refine_iterations;
-          results[i] = MaximizeEnergy(energies[worker], guided.pose, refine);
+          results[i] = MaximizeEnergy(depth_only, guided.pose, refine);
           results[i].iterations += guided.iterations;
         } else {
           results[i] = guided;
-          results[i].energy = energies[worker].Evaluate(guided.pose, nullptr);
+          results[i].energy = depth_only.Evaluate(guided.pose, nullptr);
         }
+        depth_only.smoothness().SetHistory(previous, before_previous);
       }
     };
     if (energies.size() == 1) {
@@ -221,6 +230,7 @@ struct Tracker::State {
         result->pose = init.pose;
         result->energy = init.energy;
         previous = before_previous = init.pose;
+        guided_previous = guided_before_previous = init.pose;
         has_pose = true;
         lost = false;
         bad_frames = 0;
@@ -233,20 +243,34 @@ struct Tracker::State {
     const Clock::time_point start = Clock::now();
     std::vector<Particle> particles =
         ExtrapolatedParticles(previous, before_previous, config.particles, frames);
-    if (forest) {
-      const int guided = std::min<int>(config.detection.guided_particles, particles.size());
-      for (int i = static_cast<int>(particles.size()) - guided;
-           i < static_cast<int>(particles.size()); ++i) {
+    const int count = static_cast<int>(particles.size());
+    const int first_guided =
+        forest ? count - std::min(config.detection.guided_particles, count) : count;
+    if (first_guided < count) {
+      // Extrapolated the same way, from the guided track (the same poses unless
+      // guided_own_track).
+      const std::vector<Particle> own =
+          ExtrapolatedParticles(guided_previous, guided_before_previous, config.particles, frames);
+      for (int i = first_guided; i < count; ++i) {
+        particles[i].start = own[i].start;
         particles[i].energy = ParticleEnergy::kDetectionGuided;
       }
     }
     const std::vector<OptimizerResult> optimized = OptimizeParticles(particles);
+    // The winner has the best depth-only energy, a guided particle's counted
+    // guided_win_margin lower.
+    const auto score = [&](int i) {
+      return optimized[i].energy - (i >= first_guided ? config.detection.guided_win_margin : 0.0);
+    };
     int winner = -1;
-    for (size_t i = 0; i < optimized.size(); ++i) {
+    int best_guided = -1;
+    for (int i = 0; i < count; ++i) {
       result->counters.iterations += optimized[i].iterations;
       const bool usable = std::isfinite(optimized[i].energy) && optimized[i].pose.allFinite();
-      if (usable && (winner < 0 || optimized[i].energy > optimized[winner].energy)) {
-        winner = static_cast<int>(i);
+      if (usable && (winner < 0 || score(i) > score(winner))) winner = i;
+      if (usable && i >= first_guided &&
+          (best_guided < 0 || optimized[i].energy > optimized[best_guided].energy)) {
+        best_guided = i;
       }
     }
     result->counters.particles = static_cast<std::int64_t>(particles.size());
@@ -265,6 +289,14 @@ struct Tracker::State {
       previous = result->pose;
     } else {
       result->pose = previous;
+    }
+    if (best_guided >= 0) result->guided_pose = optimized[best_guided].pose;
+    if (config.detection.guided_own_track && best_guided >= 0) {
+      guided_before_previous = guided_previous;
+      guided_previous = optimized[best_guided].pose;
+    } else {
+      guided_previous = previous;
+      guided_before_previous = before_previous;
     }
     if (bad_frames >= config.initialization.lost_frames) {
       lost = true;
@@ -299,6 +331,7 @@ struct Tracker::State {
     OptimizerResult best = MaximizeEnergy(energy, fit.poses.back(), config.optimizer);
     result->counters.iterations += best.iterations;
     previous = before_previous = best.pose;
+    guided_previous = guided_before_previous = best.pose;
     result->pose = previous;
     result->energy = best.energy;
     result->counters.evaluations += fit.evaluations;

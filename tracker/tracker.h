@@ -22,6 +22,7 @@
 #include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -73,6 +74,9 @@ struct TrackResult {
   // The winning particle (or, when reinitialized, initialization trial) was optimized
   // on the detection-guided energy.
   bool guided_winner = false;
+  // The best guided particle's final pose, on a frame its particles ran (late fusion):
+  // the pose when it won. What guided_own_track carries on. Unset otherwise.
+  std::optional<Pose> guided_pose;
   HandScales hand_scales;  // of the model in use
   TrackerTimings timings;
   TrackerCounters counters;

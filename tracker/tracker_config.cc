@@ -203,6 +203,12 @@ const std::vector<Key>& Keys() {
     k.push_back(Boolean("guide_initialization",
                         "initialization also tries the detection-guided energy (late_fusion)",
                         [](C& c) { return &c.detection.guide_initialization; }));
+    k.push_back(Real("guided_win_margin", 0, 1,
+                     "a guided particle wins by more than this depth-only energy (late_fusion)",
+                     [](C& c) { return &c.detection.guided_win_margin; }));
+    k.push_back(Boolean("guided_own_track",
+                        "guided particles start from their own last poses (late_fusion)",
+                        [](C& c) { return &c.detection.guided_own_track; }));
     k.push_back(
         Integer("threads", 1, 64, "threads for the particles", [](C& c) { return &c.threads; }));
     return k;

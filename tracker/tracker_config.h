@@ -79,21 +79,33 @@ struct DetectionConfig {
   double radius_of_influence_mm = 200.0;  // R_i of the label factor
   // Particles on the detection-guided energy, the last ones of the frame's set. The
   // paper keeps at least one depth-only; all of them guided is the guided energy alone
-  // (an ablation: tracker/README.md, "Late fusion").
+  // (an ablation: tracker/LATE_FUSION.md).
   int guided_particles = 1;
   // A guided particle then runs this many iterations on the depth-only energy (not in
-  // the paper, tracker/README.md "Late fusion"): the label factor's wide depth support
+  // the paper, tracker/LATE_FUSION.md): the label factor's wide depth support
   // (2 R_i) leaves its pose off the surface in depth, which the depth-only winner
   // test would always hold against it.
-  // 5: measured on the suite with the default forest (tracker/README.md, "Late fusion").
+  // 5: measured on the suite with the default forest (tracker/LATE_FUSION.md).
   int guided_refine_iterations = 5;
   // Initialization and recovery also try every start orientation on the
   // detection-guided energy (scored, like the particles, by the depth-only energy).
   // Off by default: with the default forest it picked worse starts on the suite
-  // (tracker/README.md, "Late fusion").
+  // (tracker/LATE_FUSION.md).
   bool guide_initialization = false;
+  // The guided particles start from their own track, the best guided particle's last
+  // two final poses, instead of the winner's, and their smoothness looks back on it:
+  // a guided pose that loses a frame keeps its basin for the next one, where it may
+  // win (not in the paper; measured on the suite, tracker/LATE_FUSION.md).
+  // Tracks meet again when the tracker re-initializes or a guided particle wins.
+  bool guided_own_track = true;
+  // A guided particle wins only when its final depth-only energy beats the best
+  // depth-only particle's by more than this (not in the paper, where it is 0): the
+  // depth-only energy hardly tells poses apart near its maximum, and a guided pose
+  // that wins by less is as often worse as better.
+  // 0.005 (tracked hands score 0.5-0.65): measured on the suite (tracker/LATE_FUSION.md).
+  double guided_win_margin = 0.005;
   // Pixels per side of the lattice a quad's label vote samples (tracker/quad_labels.h);
-  // 0: every pixel votes. 4: measured on the suite (tracker/README.md, "Late fusion").
+  // 0: every pixel votes. 4: measured on the suite (tracker/LATE_FUSION.md).
   int votes_per_side = 4;
 };
 

@@ -92,6 +92,7 @@ inline void ExpectSameResults(const std::vector<TrackResult>& a,
     EXPECT_EQ(a[i].energy, b[i].energy) << i;
     EXPECT_EQ(a[i].winning_particle, b[i].winning_particle) << i;
     EXPECT_EQ(a[i].guided_winner, b[i].guided_winner) << i;
+    EXPECT_EQ(a[i].guided_pose, b[i].guided_pose) << i;
     EXPECT_EQ(a[i].counters.quads, b[i].counters.quads) << i;
     EXPECT_EQ(a[i].counters.labelled_pixels, b[i].counters.labelled_pixels) << i;
     EXPECT_EQ(a[i].counters.hand_quads, b[i].counters.hand_quads) << i;

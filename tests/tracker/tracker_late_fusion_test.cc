@@ -133,5 +133,73 @@ TEST(TrackerLateFusionTest, AllParticlesGuidedIsTheGuidedEnergyAlone) {
   EXPECT_GT(differ, 0);
 }
 
+// With guided_own_track the guided particle follows its own poses: until it first wins,
+// they are those of the guided energy alone (whose particle is always its own winner),
+// frame for frame; without, it restarts from the winner and they part.
+TEST(TrackerLateFusionTest, AnOwnTrackKeepsTheGuidedParticlesPoses) {
+  TrackerConfig alone_config = LateFusion(1, 1);
+  alone_config.particles.alpha_sigma = 0.0;  // every particle extrapolates alike
+  Tracker alone(CameraIntrinsics(), alone_config, SmallTestForest());
+  std::vector<TrackResult> alone_results;
+  for (size_t i = 0; i < Motion().depth.size(); ++i) {
+    alone_results.push_back(alone.Track(Motion().depth[i], i / 60.0));
+  }
+  for (const bool own_track : {true, false}) {
+    TrackerConfig config = LateFusion(2, 1);
+    config.particles.alpha_sigma = 0.0;
+    config.detection.guided_own_track = own_track;
+    Tracker fused(CameraIntrinsics(), config, SmallTestForest());
+    int same = 0, compared = 0;
+    for (size_t i = 0; i < Motion().depth.size(); ++i) {
+      const TrackResult result = fused.Track(Motion().depth[i], i / 60.0);
+      if (i == 0) continue;
+      ASSERT_EQ(result.status, TrackingStatus::kTracking) << i;
+      ASSERT_TRUE(result.guided_pose.has_value()) << i;
+      if (result.guided_winner) {
+        EXPECT_EQ(*result.guided_pose, result.pose) << i;
+      }
+      ++compared;
+      same += *result.guided_pose == alone_results[i].pose ? 1 : 0;
+      if (result.guided_winner) break;
+    }
+    ASSERT_GT(compared, 5) << "the guided particle won too soon to compare";
+    if (own_track) {
+      EXPECT_EQ(same, compared);
+    } else {
+      EXPECT_LT(same, compared);
+    }
+  }
+}
+
+// A quick claw motion on which the guided particle wins some frames without a margin.
+const FrameSequence& ClawMotion() {
+  static const FrameSequence sequence = Interpolated(
+      NamedPoseScene("count_3", 40, 420, 0.1), NamedPoseScene("tiger_grasp", 0, 380, -0.4), 10);
+  return sequence;
+}
+
+// With a margin no depth-only energy reaches (1), late fusion is its depth-only
+// particles' tracker, frame for frame; with none, the guided particle wins some frames.
+TEST(TrackerLateFusionTest, AGuidedParticleWinsOnlyByMoreThanTheMargin) {
+  TrackerConfig depth_config = LateFusion(2, 1);
+  depth_config.detection.mode = TrackerMode::kDepthOnly;
+  Tracker depth_only(CameraIntrinsics(), depth_config);
+  TrackerConfig config = LateFusion(3, 1);
+  config.detection.guided_win_margin = 1.0;
+  Tracker never(CameraIntrinsics(), config, SmallTestForest());
+  config.detection.guided_win_margin = 0.0;
+  Tracker any(CameraIntrinsics(), config, SmallTestForest());
+  int guided_wins = 0;
+  for (size_t i = 0; i < ClawMotion().depth.size(); ++i) {
+    const TrackResult expected = depth_only.Track(ClawMotion().depth[i], i / 60.0);
+    const TrackResult result = never.Track(ClawMotion().depth[i], i / 60.0);
+    EXPECT_FALSE(result.guided_winner) << i;
+    EXPECT_EQ(result.pose, expected.pose) << i;
+    EXPECT_EQ(result.energy, expected.energy) << i;
+    guided_wins += any.Track(ClawMotion().depth[i], i / 60.0).guided_winner ? 1 : 0;
+  }
+  EXPECT_GT(guided_wins, 0);
+}
+
 }  // namespace
 }  // namespace handloop::tracker

@@ -180,10 +180,11 @@ std::string SweepTable(const std::vector<AblationRun>& runs, size_t scenario,
 void WriteDocument(const std::vector<sim::Scenario>& scenarios,
                    const std::vector<AblationRun>& runs, const std::string& command,
                    const fs::path& dir) {
-  std::string md = "# Ablation\n\nMade by `" + command +
-                   "` (`handloop ablation --help`; tracker/README.md discusses it). Tip error: "
-                   "the mean of the five fingertips' Euclidean errors per frame (paper, section "
-                   "7). Deterministic: the same on every machine but for the tracker's ms.\n\n";
+  std::string md =
+      "# Ablation\n\nMade by `" + command +
+      "` (`handloop ablation --help`; tracker/LATE_FUSION.md discusses it). Tip error: "
+      "the mean of the five fingertips' Euclidean errors per frame (paper, section "
+      "7). Deterministic: the same on every machine but for the tracker's ms.\n\n";
   nlohmann::json json = nlohmann::json::array();
   for (size_t s = 0; s < scenarios.size(); ++s) {
     const std::string& name = scenarios[s].name;
