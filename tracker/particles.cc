@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "tracker/internal/splitmix.h"
 
@@ -37,6 +39,29 @@ std::vector<Particle> ExtrapolatedParticles(const Pose& previous, const Pose& be
     }
   }
   return particles;
+}
+
+ParticleChoice ChooseParticle(const std::vector<Particle>& particles,
+                              const std::vector<double>& energies, double guided_win_margin) {
+  if (particles.size() != energies.size()) {
+    throw std::invalid_argument("ChooseParticle: " + std::to_string(particles.size()) +
+                                " particles but " + std::to_string(energies.size()) + " energies");
+  }
+  int best_depth_only = -1;
+  ParticleChoice choice;
+  for (size_t i = 0; i < particles.size(); ++i) {
+    if (!std::isfinite(energies[i])) continue;
+    int& best =
+        particles[i].energy == ParticleEnergy::kDepthOnly ? best_depth_only : choice.best_guided;
+    if (best < 0 || energies[i] > energies[best]) best = static_cast<int>(i);
+  }
+  choice.winner = best_depth_only;
+  if (choice.best_guided >= 0 &&
+      (best_depth_only < 0 ||
+       energies[choice.best_guided] - guided_win_margin > energies[best_depth_only])) {
+    choice.winner = choice.best_guided;
+  }
+  return choice;
 }
 
 }  // namespace handloop::tracker

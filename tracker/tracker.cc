@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -83,8 +84,8 @@ struct Tracker::State {
   DepthGaussiansBuilder builder;
   DepthGaussians gaussians;
   // One energy per worker thread, depth-only and (late fusion) detection-guided;
-  // every particle's result is independent of which worker ran it (they hold the
-  // same model, image and history).
+  // every particle's result is independent of which worker ran it (every worker's
+  // energies hold the same model, image and histories).
   std::vector<Energy> energies;
   std::vector<Energy> guided_energies;
   std::int64_t frames = 0;
@@ -93,7 +94,8 @@ struct Tracker::State {
   int bad_frames = 0;
   Pose previous = Pose::Zero(), before_previous = Pose::Zero();
   // Where the guided particles start and what their smoothness looks back on: the
-  // winner's last poses, or with guided_own_track the best guided particle's.
+  // winner's last poses, or with guided_own_track the best usable guided particle's
+  // (the winner's on a frame without one).
   Pose guided_previous = Pose::Zero(), guided_before_previous = Pose::Zero();
   bool fitted = false;
   std::vector<HandFitFrame> fit_frames;
@@ -199,6 +201,8 @@ struct Tracker::State {
           results[i] = guided;
           results[i].energy = depth_only.Evaluate(guided.pose, nullptr);
         }
+        // Guided particles come last, so no depth-only one follows on this worker;
+        // restored all the same, so the order is not a hidden contract.
         depth_only.smoothness().SetHistory(previous, before_previous);
       }
     };
@@ -243,36 +247,30 @@ struct Tracker::State {
     const Clock::time_point start = Clock::now();
     std::vector<Particle> particles =
         ExtrapolatedParticles(previous, before_previous, config.particles, frames);
-    const int count = static_cast<int>(particles.size());
+    const int particle_count = static_cast<int>(particles.size());
     const int first_guided =
-        forest ? count - std::min(config.detection.guided_particles, count) : count;
-    if (first_guided < count) {
-      // Extrapolated the same way, from the guided track (the same poses unless
-      // guided_own_track).
+        forest ? particle_count - std::min(config.detection.guided_particles, particle_count)
+               : particle_count;
+    if (first_guided < particle_count) {
+      // The guided particles start from the guided track (the winner's unless
+      // guided_own_track), each with the factors of its own index.
       const std::vector<Particle> own =
           ExtrapolatedParticles(guided_previous, guided_before_previous, config.particles, frames);
-      for (int i = first_guided; i < count; ++i) {
+      for (int i = first_guided; i < particle_count; ++i) {
         particles[i].start = own[i].start;
         particles[i].energy = ParticleEnergy::kDetectionGuided;
       }
     }
     const std::vector<OptimizerResult> optimized = OptimizeParticles(particles);
-    // The winner has the best depth-only energy, a guided particle's counted
-    // guided_win_margin lower.
-    const auto score = [&](int i) {
-      return optimized[i].energy - (i >= first_guided ? config.detection.guided_win_margin : 0.0);
-    };
-    int winner = -1;
-    int best_guided = -1;
-    for (int i = 0; i < count; ++i) {
+    std::vector<double> energies(optimized.size());
+    for (size_t i = 0; i < optimized.size(); ++i) {
       result->counters.iterations += optimized[i].iterations;
       const bool usable = std::isfinite(optimized[i].energy) && optimized[i].pose.allFinite();
-      if (usable && (winner < 0 || score(i) > score(winner))) winner = i;
-      if (usable && i >= first_guided &&
-          (best_guided < 0 || optimized[i].energy > optimized[best_guided].energy)) {
-        best_guided = i;
-      }
+      energies[i] = usable ? optimized[i].energy : std::numeric_limits<double>::quiet_NaN();
     }
+    const ParticleChoice choice =
+        ChooseParticle(particles, energies, config.detection.guided_win_margin);
+    const int winner = choice.winner;
     result->counters.particles = static_cast<std::int64_t>(particles.size());
     result->timings.optimization_ms = MillisecondsSince(start);
     if (winner < 0 || optimized[winner].energy < config.initialization.lost_energy) {
@@ -290,10 +288,13 @@ struct Tracker::State {
     } else {
       result->pose = previous;
     }
-    if (best_guided >= 0) result->guided_pose = optimized[best_guided].pose;
-    if (config.detection.guided_own_track && best_guided >= 0) {
+    if (choice.best_guided >= 0) result->guided_pose = optimized[choice.best_guided].pose;
+    // After a guided win the winner's track has the guided pose, but its velocity
+    // still comes from the previous winner: carrying the guided track's instead was
+    // measured and not taken (tracker/LATE_FUSION.md).
+    if (config.detection.guided_own_track && choice.best_guided >= 0) {
       guided_before_previous = guided_previous;
-      guided_previous = optimized[best_guided].pose;
+      guided_previous = optimized[choice.best_guided].pose;
     } else {
       guided_previous = previous;
       guided_before_previous = before_previous;
@@ -333,6 +334,7 @@ struct Tracker::State {
     previous = before_previous = best.pose;
     guided_previous = guided_before_previous = best.pose;
     result->pose = previous;
+    result->guided_pose.reset();  // the particles' poses are of the model before the fit
     result->energy = best.energy;
     result->counters.evaluations += fit.evaluations;
     fitted = true;

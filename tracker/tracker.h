@@ -74,8 +74,9 @@ struct TrackResult {
   // The winning particle (or, when reinitialized, initialization trial) was optimized
   // on the detection-guided energy.
   bool guided_winner = false;
-  // The best guided particle's final pose, on a frame its particles ran (late fusion):
-  // the pose when it won. What guided_own_track carries on. Unset otherwise.
+  // Late fusion, on a frame the particles ran: the best usable guided particle's final
+  // pose (the pose when it won), whatever guided_own_track is; that track's next
+  // start. Unset otherwise, and on the frame the hand fit replaces the pose.
   std::optional<Pose> guided_pose;
   HandScales hand_scales;  // of the model in use
   TrackerTimings timings;

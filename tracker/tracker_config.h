@@ -96,7 +96,8 @@ struct DetectionConfig {
   // two final poses, instead of the winner's, and their smoothness looks back on it:
   // a guided pose that loses a frame keeps its basin for the next one, where it may
   // win (not in the paper; measured on the suite, tracker/LATE_FUSION.md).
-  // Tracks meet again when the tracker re-initializes or a guided particle wins.
+  // The tracks meet again when the tracker re-initializes; when a guided particle
+  // wins, the winner's track takes its pose.
   bool guided_own_track = true;
   // A guided particle wins only when its final depth-only energy beats the best
   // depth-only particle's by more than this (not in the paper, where it is 0): the

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <vector>
 
 namespace handloop::tracker {
 namespace {
@@ -55,6 +58,46 @@ TEST(ParticlesTest, HashedNormalIsStandardNormal) {
   EXPECT_NEAR(sum / n, 0.0, 5.0 / std::sqrt(n));
   EXPECT_NEAR(sum_squares / n, 1.0, 5.0 * std::sqrt(2.0 / n));
   EXPECT_NEAR(within_one / n, 0.682689, 5.0 * std::sqrt(0.6827 * 0.3173 / n));
+}
+
+std::vector<Particle> DepthOnlyThenGuided(int depth_only, int guided) {
+  std::vector<Particle> particles(depth_only + guided);
+  for (int i = depth_only; i < depth_only + guided; ++i) {
+    particles[i].energy = ParticleEnergy::kDetectionGuided;
+  }
+  return particles;
+}
+
+// Energies that are sums of powers of two, so the margin's subtraction is exact.
+TEST(ParticlesTest, AGuidedParticleWinsOnlyByMoreThanTheMargin) {
+  const std::vector<Particle> particles = DepthOnlyThenGuided(2, 1);
+  const ParticleChoice below = ChooseParticle(particles, {0.25, 0.5, 0.625}, 0.25);
+  EXPECT_EQ(below.winner, 1);
+  EXPECT_EQ(below.best_guided, 2);
+  EXPECT_EQ(ChooseParticle(particles, {0.25, 0.5, 0.75}, 0.25).winner, 1);  // exactly the margin
+  EXPECT_EQ(ChooseParticle(particles, {0.25, 0.5, 0.875}, 0.25).winner, 2);
+  EXPECT_EQ(ChooseParticle(particles, {0.25, 0.5, 0.5}, 0.0).winner, 1);  // a tie: depth-only
+  EXPECT_EQ(ChooseParticle(particles, {0.25, 0.5, 0.5 + 0x1p-20}, 0.0).winner, 2);
+}
+
+TEST(ParticlesTest, TheChoiceSkipsUnusableParticlesAndTakesTheLowerIndexOnTies) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::vector<Particle> mixed = DepthOnlyThenGuided(2, 2);
+  EXPECT_EQ(ChooseParticle(mixed, {0.5, 0.5, 0.25, 0.25}, 0.0).winner, 0);
+  EXPECT_EQ(ChooseParticle(mixed, {0.5, 0.5, 0.25, 0.25}, 0.0).best_guided, 2);
+  EXPECT_EQ(ChooseParticle(mixed, {nan, 0.25, 0.5, inf}, 0.0).winner, 2);
+  // No usable depth-only particle: the best guided one wins, whatever the margin.
+  EXPECT_EQ(ChooseParticle(mixed, {nan, -inf, 0.25, 0.5}, 1.0).winner, 3);
+  const ParticleChoice none = ChooseParticle(mixed, {nan, nan, nan, nan}, 0.0);
+  EXPECT_EQ(none.winner, -1);
+  EXPECT_EQ(none.best_guided, -1);
+  // Depth-only alone, and guided alone (the ablation), ignore the margin.
+  EXPECT_EQ(ChooseParticle(DepthOnlyThenGuided(3, 0), {0.25, 0.75, 0.5}, 1.0).winner, 1);
+  const ParticleChoice all_guided = ChooseParticle(DepthOnlyThenGuided(0, 2), {0.25, 0.5}, 1.0);
+  EXPECT_EQ(all_guided.winner, 1);
+  EXPECT_EQ(all_guided.best_guided, 1);
+  EXPECT_THROW(ChooseParticle(mixed, {0.5}, 0.0), std::invalid_argument);
 }
 
 }  // namespace

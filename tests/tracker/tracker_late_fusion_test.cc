@@ -133,44 +133,6 @@ TEST(TrackerLateFusionTest, AllParticlesGuidedIsTheGuidedEnergyAlone) {
   EXPECT_GT(differ, 0);
 }
 
-// With guided_own_track the guided particle follows its own poses: until it first wins,
-// they are those of the guided energy alone (whose particle is always its own winner),
-// frame for frame; without, it restarts from the winner and they part.
-TEST(TrackerLateFusionTest, AnOwnTrackKeepsTheGuidedParticlesPoses) {
-  TrackerConfig alone_config = LateFusion(1, 1);
-  alone_config.particles.alpha_sigma = 0.0;  // every particle extrapolates alike
-  Tracker alone(CameraIntrinsics(), alone_config, SmallTestForest());
-  std::vector<TrackResult> alone_results;
-  for (size_t i = 0; i < Motion().depth.size(); ++i) {
-    alone_results.push_back(alone.Track(Motion().depth[i], i / 60.0));
-  }
-  for (const bool own_track : {true, false}) {
-    TrackerConfig config = LateFusion(2, 1);
-    config.particles.alpha_sigma = 0.0;
-    config.detection.guided_own_track = own_track;
-    Tracker fused(CameraIntrinsics(), config, SmallTestForest());
-    int same = 0, compared = 0;
-    for (size_t i = 0; i < Motion().depth.size(); ++i) {
-      const TrackResult result = fused.Track(Motion().depth[i], i / 60.0);
-      if (i == 0) continue;
-      ASSERT_EQ(result.status, TrackingStatus::kTracking) << i;
-      ASSERT_TRUE(result.guided_pose.has_value()) << i;
-      if (result.guided_winner) {
-        EXPECT_EQ(*result.guided_pose, result.pose) << i;
-      }
-      ++compared;
-      same += *result.guided_pose == alone_results[i].pose ? 1 : 0;
-      if (result.guided_winner) break;
-    }
-    ASSERT_GT(compared, 5) << "the guided particle won too soon to compare";
-    if (own_track) {
-      EXPECT_EQ(same, compared);
-    } else {
-      EXPECT_LT(same, compared);
-    }
-  }
-}
-
 // A quick claw motion on which the guided particle wins some frames without a margin.
 const FrameSequence& ClawMotion() {
   static const FrameSequence sequence = Interpolated(
@@ -199,6 +161,53 @@ TEST(TrackerLateFusionTest, AGuidedParticleWinsOnlyByMoreThanTheMargin) {
     guided_wins += any.Track(ClawMotion().depth[i], i / 60.0).guided_winner ? 1 : 0;
   }
   EXPECT_GT(guided_wins, 0);
+}
+
+// Fingers opening from a fist, on which the guided particle wins some frames with
+// every particle extrapolated alike and no margin.
+const FrameSequence& OpeningMotion() {
+  static const FrameSequence sequence = Interpolated(NamedPoseScene("fist", 40, 420, 0.1),
+                                                     NamedPoseScene("count_3", 0, 380, -0.4), 16);
+  return sequence;
+}
+
+// With guided_own_track the guided particle follows its own poses, whoever wins: frame
+// for frame they are those of the guided energy alone (whose particle is its own
+// winner). Without, it restarts from the winner and they part.
+TEST(TrackerLateFusionTest, AnOwnTrackKeepsTheGuidedParticlesPoses) {
+  TrackerConfig alone_config = LateFusion(1, 1);
+  alone_config.particles.alpha_sigma = 0.0;  // every particle extrapolates alike
+  Tracker alone(CameraIntrinsics(), alone_config, SmallTestForest());
+  std::vector<TrackResult> alone_results;
+  for (size_t i = 0; i < OpeningMotion().depth.size(); ++i) {
+    alone_results.push_back(alone.Track(OpeningMotion().depth[i], i / 60.0));
+  }
+  for (const bool own_track : {true, false}) {
+    TrackerConfig config = LateFusion(3, 1);
+    config.particles.alpha_sigma = 0.0;
+    config.detection.guided_win_margin = 0.0;  // so the guided particle wins some frames
+    config.detection.guided_own_track = own_track;
+    Tracker fused(CameraIntrinsics(), config, SmallTestForest());
+    int same = 0, guided_wins = 0;
+    for (size_t i = 0; i < OpeningMotion().depth.size(); ++i) {
+      const TrackResult result = fused.Track(OpeningMotion().depth[i], i / 60.0);
+      if (i == 0) continue;
+      ASSERT_EQ(result.status, TrackingStatus::kTracking) << i;
+      ASSERT_TRUE(result.guided_pose.has_value()) << i;
+      if (result.guided_winner) {
+        EXPECT_EQ(*result.guided_pose, result.pose) << i;
+        ++guided_wins;
+      }
+      same += *result.guided_pose == alone_results[i].pose ? 1 : 0;
+    }
+    const int tracked = static_cast<int>(OpeningMotion().depth.size()) - 1;
+    if (own_track) {
+      EXPECT_GT(guided_wins, 0);  // and the guided track went on as its own after them
+      EXPECT_EQ(same, tracked);
+    } else {
+      EXPECT_LT(same, tracked / 2);
+    }
+  }
 }
 
 }  // namespace
