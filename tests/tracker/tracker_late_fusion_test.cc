@@ -210,5 +210,26 @@ TEST(TrackerLateFusionTest, AnOwnTrackKeepsTheGuidedParticlesPoses) {
   }
 }
 
+// The hand fit replaces the frame's pose with one of the fitted model, so the guided
+// particle's pose of that frame (of the model before) is not reported.
+TEST(TrackerLateFusionTest, TheHandFitFrameReportsNoGuidedPose) {
+  TrackerConfig config = LateFusion(3, 1);
+  config.hand_fit.enabled = true;
+  Tracker tracker(CameraIntrinsics(), config, SmallTestForest());
+  int fit_frames = 0, guided_poses = 0;
+  for (size_t i = 0; i < Motion().depth.size(); ++i) {
+    const TrackResult result = tracker.Track(Motion().depth[i], i / 60.0);
+    if (result.timings.hand_fit_ms > 0.0) {
+      ++fit_frames;
+      EXPECT_FALSE(result.guided_pose.has_value()) << i;
+    } else if (result.status == TrackingStatus::kTracking) {
+      EXPECT_TRUE(result.guided_pose.has_value()) << i;
+      guided_poses += result.guided_pose.has_value() ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(fit_frames, 1);
+  EXPECT_GT(guided_poses, 10);
+}
+
 }  // namespace
 }  // namespace handloop::tracker
