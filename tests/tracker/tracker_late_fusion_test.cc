@@ -133,15 +133,21 @@ TEST(TrackerLateFusionTest, AllParticlesGuidedIsTheGuidedEnergyAlone) {
   EXPECT_GT(differ, 0);
 }
 
-// A quick claw motion on which the guided particle wins some frames without a margin.
-const FrameSequence& ClawMotion() {
-  static const FrameSequence sequence = Interpolated(
-      NamedPoseScene("count_3", 40, 420, 0.1), NamedPoseScene("tiger_grasp", 0, 380, -0.4), 10);
-  return sequence;
+// A guided particle with a head start, so that it wins most frames whatever the build's
+// rounding: no particle iterates on its own energy, and only the guided one is then
+// refined on the depth-only energy (the depth-only ones keep their extrapolated starts).
+TrackerConfig GuidedHeadStart(int particles) {
+  TrackerConfig config = LateFusion(particles, 1);
+  config.particles.alpha_sigma = 0.0;  // every particle extrapolates alike
+  config.optimizer.iterations = 0;
+  config.detection.guided_refine_iterations = 10;
+  config.detection.guided_win_margin = 0.0;
+  return config;
 }
 
 // With a margin no depth-only energy reaches (1), late fusion is its depth-only
-// particles' tracker, frame for frame; with none, the guided particle wins some frames.
+// particles' tracker, frame for frame. A guided particle that beats them wins without
+// a margin, and not with one it does not beat.
 TEST(TrackerLateFusionTest, AGuidedParticleWinsOnlyByMoreThanTheMargin) {
   TrackerConfig depth_config = LateFusion(2, 1);
   depth_config.detection.mode = TrackerMode::kDepthOnly;
@@ -149,65 +155,80 @@ TEST(TrackerLateFusionTest, AGuidedParticleWinsOnlyByMoreThanTheMargin) {
   TrackerConfig config = LateFusion(3, 1);
   config.detection.guided_win_margin = 1.0;
   Tracker never(CameraIntrinsics(), config, SmallTestForest());
-  config.detection.guided_win_margin = 0.0;
-  Tracker any(CameraIntrinsics(), config, SmallTestForest());
-  int guided_wins = 0;
-  for (size_t i = 0; i < ClawMotion().depth.size(); ++i) {
-    const TrackResult expected = depth_only.Track(ClawMotion().depth[i], i / 60.0);
-    const TrackResult result = never.Track(ClawMotion().depth[i], i / 60.0);
+  for (size_t i = 0; i < Motion().depth.size(); ++i) {
+    const TrackResult expected = depth_only.Track(Motion().depth[i], i / 60.0);
+    const TrackResult result = never.Track(Motion().depth[i], i / 60.0);
     EXPECT_FALSE(result.guided_winner) << i;
     EXPECT_EQ(result.pose, expected.pose) << i;
     EXPECT_EQ(result.energy, expected.energy) << i;
-    guided_wins += any.Track(ClawMotion().depth[i], i / 60.0).guided_winner ? 1 : 0;
   }
-  EXPECT_GT(guided_wins, 0);
+  config = GuidedHeadStart(3);
+  Tracker any(CameraIntrinsics(), config, SmallTestForest());
+  config.detection.guided_win_margin = 1.0;
+  Tracker blocked(CameraIntrinsics(), config, SmallTestForest());
+  int guided_wins = 0, blocked_wins = 0;
+  for (size_t i = 0; i < Motion().depth.size(); ++i) {
+    guided_wins += any.Track(Motion().depth[i], i / 60.0).guided_winner ? 1 : 0;
+    blocked_wins += blocked.Track(Motion().depth[i], i / 60.0).guided_winner ? 1 : 0;
+  }
+  EXPECT_GT(guided_wins, static_cast<int>(Motion().depth.size()) / 2);
+  EXPECT_EQ(blocked_wins, 0);
 }
 
-// Fingers opening from a fist, on which the guided particle wins some frames with
-// every particle extrapolated alike and no margin.
+std::vector<TrackResult> TrackAll(const TrackerConfig& config, const FrameSequence& motion) {
+  Tracker tracker(CameraIntrinsics(), config, SmallTestForest());
+  std::vector<TrackResult> results;
+  for (size_t i = 0; i < motion.depth.size(); ++i) {
+    results.push_back(tracker.Track(motion.depth[i], i / 60.0));
+  }
+  return results;
+}
+
+// Fingers opening from a fist and a quick claw, besides Motion(): with every particle
+// extrapolated alike and no margin the guided particle wins some of their frames.
 const FrameSequence& OpeningMotion() {
   static const FrameSequence sequence = Interpolated(NamedPoseScene("fist", 40, 420, 0.1),
                                                      NamedPoseScene("count_3", 0, 380, -0.4), 16);
   return sequence;
 }
+const FrameSequence& ClawMotion() {
+  static const FrameSequence sequence = Interpolated(
+      NamedPoseScene("count_3", 40, 420, 0.1), NamedPoseScene("tiger_grasp", 0, 380, -0.4), 10);
+  return sequence;
+}
 
 // With guided_own_track the guided particle follows its own poses, whoever wins: frame
 // for frame they are those of the guided energy alone (whose particle is its own
-// winner). Without, it restarts from the winner and they part.
+// winner), also after a frame it won. Without, it restarts from the winner and they
+// part.
 TEST(TrackerLateFusionTest, AnOwnTrackKeepsTheGuidedParticlesPoses) {
-  TrackerConfig alone_config = LateFusion(1, 1);
-  alone_config.particles.alpha_sigma = 0.0;  // every particle extrapolates alike
-  Tracker alone(CameraIntrinsics(), alone_config, SmallTestForest());
-  std::vector<TrackResult> alone_results;
-  for (size_t i = 0; i < OpeningMotion().depth.size(); ++i) {
-    alone_results.push_back(alone.Track(OpeningMotion().depth[i], i / 60.0));
-  }
-  for (const bool own_track : {true, false}) {
-    TrackerConfig config = LateFusion(3, 1);
-    config.particles.alpha_sigma = 0.0;
-    config.detection.guided_win_margin = 0.0;  // so the guided particle wins some frames
-    config.detection.guided_own_track = own_track;
-    Tracker fused(CameraIntrinsics(), config, SmallTestForest());
-    int same = 0, guided_wins = 0;
-    for (size_t i = 0; i < OpeningMotion().depth.size(); ++i) {
-      const TrackResult result = fused.Track(OpeningMotion().depth[i], i / 60.0);
-      if (i == 0) continue;
-      ASSERT_EQ(result.status, TrackingStatus::kTracking) << i;
-      ASSERT_TRUE(result.guided_pose.has_value()) << i;
-      if (result.guided_winner) {
-        EXPECT_EQ(*result.guided_pose, result.pose) << i;
-        ++guided_wins;
+  TrackerConfig config = LateFusion(3, 1);
+  config.particles.alpha_sigma = 0.0;  // every particle extrapolates alike
+  config.detection.guided_win_margin = 0.0;
+  TrackerConfig alone_config = config;
+  alone_config.particles.count = 1;
+  alone_config.detection.guided_particles = 1;
+  int frames = 0, differ = 0, wins_after_a_loss = 0;
+  for (const FrameSequence* motion : {&Motion(), &OpeningMotion(), &ClawMotion()}) {
+    const std::vector<TrackResult> alone = TrackAll(alone_config, *motion);
+    config.detection.guided_own_track = true;
+    const std::vector<TrackResult> own = TrackAll(config, *motion);
+    config.detection.guided_own_track = false;
+    const std::vector<TrackResult> winners = TrackAll(config, *motion);
+    for (size_t i = 1; i < motion->depth.size(); ++i) {
+      ASSERT_EQ(own[i].status, TrackingStatus::kTracking) << i;
+      ASSERT_TRUE(own[i].guided_pose.has_value() && winners[i].guided_pose.has_value()) << i;
+      EXPECT_EQ(*own[i].guided_pose, alone[i].pose) << i;
+      if (own[i].guided_winner) {
+        EXPECT_EQ(*own[i].guided_pose, own[i].pose) << i;
+        wins_after_a_loss += own[i - 1].guided_winner ? 0 : 1;
       }
-      same += *result.guided_pose == alone_results[i].pose ? 1 : 0;
-    }
-    const int tracked = static_cast<int>(OpeningMotion().depth.size()) - 1;
-    if (own_track) {
-      EXPECT_GT(guided_wins, 0);  // and the guided track went on as its own after them
-      EXPECT_EQ(same, tracked);
-    } else {
-      EXPECT_LT(same, tracked / 2);
+      differ += *winners[i].guided_pose != alone[i].pose ? 1 : 0;
+      ++frames;
     }
   }
+  EXPECT_GT(wins_after_a_loss, 0);
+  EXPECT_GT(differ, frames / 2);
 }
 
 // The hand fit replaces the frame's pose with one of the fitted model, so the guided
