@@ -5,16 +5,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <algorithm>
-#include <cmath>
 #include <cstdint>
-#include <cstring>
 #include <iostream>
 #include <map>
-#include <opencv2/imgproc.hpp>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "tests/tracker/depth_gaussians_test_scenes.h"
 
