@@ -43,6 +43,9 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
+# xxHash (the dataset manifest's checksums): Debian ships no CMake package for it.
+find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
+find_library(XXHASH_LIBRARY xxhash REQUIRED)
 # PCL (handloop dataset --pcd): its headers and two libraries, found directly. Debian's
 # PCLConfig.cmake asks VTK for every component, and VTK::mpi then needs MPI's targets.
 find_path(PCL_INCLUDE_DIR pcl/point_types.h PATH_SUFFIXES pcl-1.13 REQUIRED)

@@ -8,7 +8,7 @@ packages=(
   clang clang-14 libclang-rt-14-dev
   libembree-dev libopencv-dev libeigen3-dev libassimp-dev libpcl-dev libvtk9-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev librandom123-dev libpng-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev librandom123-dev libpng-dev libxxhash-dev
 )
 
 if [ "$(id -u)" -eq 0 ]; then

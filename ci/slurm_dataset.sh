@@ -94,11 +94,11 @@ done
 if squeue -h | grep -q .; then echo "slurm_dataset: jobs still queued after 5 min" >&2; exit 1; fi
 cat "$work"/task-*.log
 cat "$work/finalize.log"
-sharded=$(grep -o 'checksum fnv1a64:[0-9a-f]*' "$work/finalize.log" || true)
+sharded=$(grep -o 'checksum xxh3:[0-9a-f]*' "$work/finalize.log" || true)
 [ -n "$sharded" ] || { echo "slurm_dataset: the finalize job ($final) did not finish" >&2; exit 1; }
 
 "$handloop" dataset --count "$count" --out "$work/single" --threads "$(nproc)" >"$work/single.log"
-single=$(grep -o 'checksum fnv1a64:[0-9a-f]*' "$work/single.log")
+single=$(grep -o 'checksum xxh3:[0-9a-f]*' "$work/single.log")
 cmp "$out/manifest.jsonl" "$work/single/manifest.jsonl"
 cmp "$out/annotations.jsonl" "$work/single/annotations.jsonl"
 if [ "$sharded" != "$single" ]; then

@@ -42,7 +42,8 @@ target_include_directories(handloop_sim PUBLIC
 target_link_libraries(handloop_sim
   PUBLIC Eigen3::Eigen opencv_core
   PRIVATE embree nlohmann_json::nlohmann_json opencv_imgproc assimp::assimp yaml-cpp
-          VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore Threads::Threads PNG::PNG)
+          VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore Threads::Threads PNG::PNG
+          ${XXHASH_LIBRARY})
 
 install(TARGETS handloop_sim EXPORT handloopTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -16,7 +16,6 @@
 #include "sim/hand_pose.h"
 #include "sim/input_error.h"
 #include "sim/internal/dataset_checksum.h"
-#include "sim/internal/fnv1a.h"
 #include "sim/internal/json_lines.h"
 #include "sim/internal/png_writer.h"
 
@@ -98,18 +97,36 @@ json AnnotationJson(const DatasetConfig& config, const json& sensor, const Datas
       {"units", "mm, rad; keypoints in the common 21-point order; world = camera frame"}};
 }
 
+// A directory's dataset.json, refused when it is not JSON or its manifests carry
+// another checksum than this build's.
+json ReadIdentity(const fs::path& file) {
+  json identity;
+  try {
+    identity = json::parse(internal::ReadWholeFile(file));
+  } catch (const json::exception& error) {
+    throw InputError(file.string() + ": not JSON: " + error.what());
+  }
+  // Directories from before the key list FNV-1a checksums.
+  const json checksums =
+      identity.is_object() ? identity.value("checksums", json("fnv1a64")) : json();
+  if (checksums != internal::kDatasetChecksumKey) {
+    throw InputError(file.string() + ": a dataset whose manifests carry " + checksums.dump() +
+                     " checksums, made by an earlier handloop (this one reads \"" +
+                     internal::kDatasetChecksumKey + "\"); regenerate it into a new --out");
+  }
+  return identity;
+}
+
 // The dataset's identity in its directory; a second job must match it.
 void ClaimDirectory(const DatasetJob& job, const DatasetConfig& config) {
   fs::create_directories(job.out);
   const fs::path file = job.out / "dataset.json";
-  const json identity = {{"count", job.count}, {"seed", config.seed}, {"config", config.text}};
+  const json identity = {{"count", job.count},
+                         {"seed", config.seed},
+                         {"config", config.text},
+                         {"checksums", internal::kDatasetChecksumKey}};
   if (!fs::exists(file)) WriteAtomically(file, identity.dump(2) + "\n");
-  json existing;
-  try {
-    existing = json::parse(internal::ReadWholeFile(file));
-  } catch (const json::exception& error) {
-    throw InputError(file.string() + ": not JSON: " + error.what());
-  }
+  const json existing = ReadIdentity(file);
   if (existing != identity) {
     throw InputError(file.string() + ": '" + job.out.string() +
                      "' holds a dataset of another config or count (count " +
@@ -219,17 +236,22 @@ DatasetJobResult RunDatasetJob(const DatasetGenerator& generator, const DatasetJ
         WriteAtomically(job.out / "depth" / (name + ".png"), depth);
         WriteAtomically(job.out / "labels" / (name + ".png"), labels);
         WriteAtomically(job.out / "annotations" / (name + ".json"), annotation);
-        json line = {
-            {"item", item.index},
-            {"depth", {{"path", "depth/" + name + ".png"}, {"fnv1a64", Checksum(depth)}}},
-            {"labels", {{"path", "labels/" + name + ".png"}, {"fnv1a64", Checksum(labels)}}},
-            {"annotation",
-             {{"path", "annotations/" + name + ".json"}, {"fnv1a64", Checksum(annotation)}}}};
+        json line = {{"item", item.index},
+                     {"depth",
+                      {{"path", "depth/" + name + ".png"},
+                       {internal::kDatasetChecksumKey, Checksum(depth)}}},
+                     {"labels",
+                      {{"path", "labels/" + name + ".png"},
+                       {internal::kDatasetChecksumKey, Checksum(labels)}}},
+                     {"annotation",
+                      {{"path", "annotations/" + name + ".json"},
+                       {internal::kDatasetChecksumKey, Checksum(annotation)}}}};
         if (job.write_extra) {
           const fs::path extra = job.out / job.extra_folder / (name + job.extra_extension);
           job.write_extra(item, extra);
-          line[job.extra_folder] = {{"path", job.extra_folder + "/" + name + job.extra_extension},
-                                    {"fnv1a64", Checksum(internal::ReadWholeFile(extra))}};
+          line[job.extra_folder] = {
+              {"path", job.extra_folder + "/" + name + job.extra_extension},
+              {internal::kDatasetChecksumKey, Checksum(internal::ReadWholeFile(extra))}};
         }
         const std::string text = line.dump() + "\n";
         std::lock_guard<std::mutex> lock(mutex);
@@ -263,7 +285,7 @@ DatasetSummary FinalizeDataset(const fs::path& dir, bool verify_files) {
   if (!fs::is_regular_file(identity_file)) {
     throw InputError("'" + dir.string() + "': no dataset.json (not a dataset directory)");
   }
-  const json identity = json::parse(internal::ReadWholeFile(identity_file));
+  const json identity = ReadIdentity(identity_file);
   const std::uint64_t count = identity.at("count").get<std::uint64_t>();
   std::map<std::uint64_t, json> items;
   std::map<std::uint64_t, fs::path> owner;
@@ -291,12 +313,12 @@ DatasetSummary FinalizeDataset(const fs::path& dir, bool verify_files) {
                      (missing_count > 10 ? " ..." : "") + " (run the missing shards)");
   }
   std::string manifest, annotations;
-  internal::Fnv1a64 sum;
+  internal::DatasetChecksumStream sum;
   for (std::uint64_t i = 0; i < count; ++i) {
     const json& line = items[i];
     for (const auto& [key, file] : line.items()) {
       if (!file.is_object()) continue;
-      const std::string checksum = file.at("fnv1a64").get<std::string>();
+      const std::string checksum = file.at(internal::kDatasetChecksumKey).get<std::string>();
       sum.Text(checksum);
       if (verify_files &&
           Checksum(internal::ReadWholeFile(dir / file.at("path").get<std::string>())) != checksum) {

@@ -2,7 +2,7 @@
 // resumable, never leaving a half-written item that looks complete.
 //
 // Every file of an item is written to a temporary name and renamed into place; only
-// then is the item's line (its files and their FNV-1a checksums) appended to the
+// then is the item's line (its files and their XXH3 checksums) appended to the
 // shard's manifest, manifest/shard-K-of-N.jsonl, in one write. An item counts as made
 // when, and only when, its manifest line is there: a run killed at any point and
 // started again redoes exactly the items without one (a torn last line is dropped).

@@ -1,24 +1,40 @@
-// The dataset manifest's file checksums (sim/dataset_writer.h): FNV-1a 64, exactly
-// sim/internal/fnv1a.h's, computed faster on the long runs of zero bytes a depth or
-// label PNG is full of (no measurement, not hand). A zero byte leaves the hash's xor
-// alone, so n of them multiply it by the FNV prime to the n: one power instead of n
-// dependent multiplications.
+// The dataset manifest's file checksums (sim/dataset_writer.h): XXH3 64 (Debian's
+// libxxhash), which reads a 230 KB item at memory speed. The earlier FNV-1a 64 cost
+// 0.13 ms of an item's 3.4 ms of CPU (sim/DATASET.md).
 #ifndef HANDLOOP_SIM_INTERNAL_DATASET_CHECKSUM_H_
 #define HANDLOOP_SIM_INTERNAL_DATASET_CHECKSUM_H_
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 namespace handloop::sim::internal {
 
-inline constexpr std::uint64_t kFnv1a64Offset = 0xcbf29ce484222325ULL;
+// The manifest's key for a file's checksum, and its values' prefix.
+inline constexpr const char* kDatasetChecksumKey = "xxh3";
 
-// The FNV-1a 64 hash of size bytes continued from hash (kFnv1a64Offset to start one).
-std::uint64_t Fnv1a64Fast(const void* data, size_t size, std::uint64_t hash = kFnv1a64Offset);
-
-// "fnv1a64:" and 16 hex digits, as Fnv1a64::Hex.
+// "xxh3:" and the 16 lowercase hex digits of XXH3_64bits(bytes) (seed 0), as
+// `xxhsum -H3` prints them.
 std::string DatasetChecksum(const std::string& bytes);
+
+// XXH3 64 over a sequence of texts, each with its terminating NUL: the dataset's
+// checksum over its items' file checksums, in item order.
+class DatasetChecksumStream {
+ public:
+  DatasetChecksumStream();
+  ~DatasetChecksumStream();
+  DatasetChecksumStream(const DatasetChecksumStream&) = delete;
+  DatasetChecksumStream& operator=(const DatasetChecksumStream&) = delete;
+
+  void Text(const std::string& text);
+  // "xxh3:" and 16 hex digits of everything added so far.
+  std::string Hex() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 }  // namespace handloop::sim::internal
 

@@ -119,5 +119,31 @@ TEST(DatasetWriterTest, RefusesAnotherConfigMissingItemsAndChangedFiles) {
   }
 }
 
+TEST(DatasetWriterTest, RefusesToResumeOrFinalizeADirectoryWithOlderChecksums) {
+  const fs::path dir = testing::FreshTempDir("dataset_old_checksums");
+  RunDatasetJob(Generator(), Job(dir, 1, 1, 1));
+  // dataset.json as a build from before XXH3 wrote it: no "checksums" key.
+  std::stringstream text;
+  text << std::ifstream(dir / "dataset.json").rdbuf();
+  std::string identity = text.str();
+  const size_t key = identity.find("\"checksums\"");
+  ASSERT_NE(key, std::string::npos);
+  identity.erase(key, identity.find('\n', key) + 1 - key);
+  std::ofstream(dir / "dataset.json", std::ios::trunc) << identity;
+  for (const bool resume : {true, false}) {
+    try {
+      if (resume) {
+        RunDatasetJob(Generator(), Job(dir, 1, 1, 1));
+      } else {
+        FinalizeDataset(dir, false);
+      }
+      FAIL() << (resume ? "resumed" : "finalized") << " a dataset with FNV-1a manifests";
+    } catch (const InputError& error) {
+      EXPECT_THAT(error.what(), HasSubstr("dataset.json: a dataset whose manifests carry "
+                                          "\"fnv1a64\" checksums"));
+    }
+  }
+}
+
 }  // namespace
 }  // namespace handloop::sim

@@ -8,6 +8,7 @@ set -euo pipefail
 handloop=$1
 out=$2
 mkdir -p "$out"
+rm -rf "$out/data"  # a dataset of an older build would be refused, not resumed
 printf 'seed: 5\nshapes: [default]\ndistance_mm: [300, 500]\n' > "$out/dataset.yaml"
 "$handloop" dataset --config "$out/dataset.yaml" --count 60 --out "$out/data" --threads 2 >/dev/null
 "$handloop" train-forest --data "$out/data" --out "$out/test.forest" --trees 2 --max-depth 14 \

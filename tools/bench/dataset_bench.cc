@@ -5,7 +5,7 @@
 //     `senz3d`): sampling, skinning, rendering and the sensor model; counter items/s.
 //   BM_DatasetItemPng: the same plus encoding the depth and label PNGs as the writer
 //     does by default (sim/internal/png_writer.h, level 0).
-//   BM_DatasetChecksums: the manifest's FNV-1a checksums of those two PNGs
+//   BM_DatasetChecksums: the manifest's XXH3 checksums of those two PNGs
 //     (sim/internal/dataset_checksum.h), over 64 items' files; counter bytes/s.
 #include <benchmark/benchmark.h>
 

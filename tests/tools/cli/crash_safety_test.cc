@@ -162,7 +162,7 @@ void ExpectDatasetConsistent(const fs::path& dir) {
           const fs::path file = dir / entry.at("path").get<std::string>();
           ASSERT_TRUE(fs::exists(file)) << file << " is listed but absent";
           EXPECT_EQ(sim::internal::DatasetChecksum(ReadText(file)),
-                    entry.at("fnv1a64").get<std::string>())
+                    entry.at(sim::internal::kDatasetChecksumKey).get<std::string>())
               << file;
         }
       }

@@ -65,7 +65,8 @@ TEST_F(DatasetCommandTest, WritesDepthLabelsAnnotationsAndPointClouds) {
   }
   EXPECT_EQ(count, 6);
   // The manifest lists the clouds with their checksums.
-  EXPECT_THAT(ReadText(out / "manifest.jsonl"), HasSubstr("\"pcd\":{\"fnv1a64\""));
+  EXPECT_THAT(ReadText(out / "manifest.jsonl"),
+              HasSubstr("\"pcd\":{\"path\":\"pcd/00000000.pcd\",\"xxh3\""));
   // Running again finds everything made.
   const Result again = RunHandloop(Dataset("--count 6 --pcd --out " + out.string()));
   EXPECT_EQ(again.exit_code, 0);
