@@ -33,31 +33,77 @@ std::string ItemName(std::uint64_t index) {
 
 std::string Checksum(const std::string& bytes) { return internal::DatasetChecksum(bytes); }
 
-// Writes bytes to a temporary sibling, then renames it to path: path is whole or absent.
+// A file written to a temporary sibling and renamed onto path by Commit: path is
+// whole or absent. Without a Commit the temporary file is removed.
+class AtomicFile {
+ public:
+  explicit AtomicFile(const fs::path& path)
+      : path_(path),
+        partial_(path.parent_path() /
+                 ("." + path.filename().string() + ".partial-" + std::to_string(getpid()))) {
+    // POSIX calls rather than an ofstream: the same system calls without its setup.
+    file_ = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    if (file_ < 0) throw InputError("cannot write " + partial_.string());
+  }
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  ~AtomicFile() {
+    if (file_ >= 0) ::close(file_);
+    if (!committed_) {
+      std::error_code ignored;
+      fs::remove(partial_, ignored);
+    }
+  }
+
+  // Short texts are gathered (finalizing appends two an item), long ones written.
+  void Append(const std::string& bytes) {
+    if (buffer_.size() + bytes.size() > kBufferBytes) Flush();
+    if (bytes.size() >= kBufferBytes) {
+      Write(bytes);
+    } else {
+      buffer_ += bytes;
+    }
+  }
+
+  void Commit() {
+    Flush();
+    const int file = file_;
+    file_ = -1;
+    if (::close(file) != 0) throw InputError("cannot write " + partial_.string());
+    std::error_code error;
+    fs::rename(partial_, path_, error);
+    if (error) throw InputError("cannot write " + path_.string());
+    committed_ = true;
+  }
+
+ private:
+  static constexpr size_t kBufferBytes = 64 * 1024;
+
+  void Flush() {
+    Write(buffer_);
+    buffer_.clear();
+  }
+
+  void Write(const std::string& bytes) {
+    size_t written = 0;
+    while (written < bytes.size()) {
+      const ssize_t n = ::write(file_, bytes.data() + written, bytes.size() - written);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) throw InputError("cannot write " + partial_.string());
+      written += static_cast<size_t>(n);
+    }
+  }
+
+  fs::path path_, partial_;
+  std::string buffer_;
+  int file_ = -1;
+  bool committed_ = false;
+};
+
 void WriteAtomically(const fs::path& path, const std::string& bytes) {
-  const fs::path partial = path.parent_path() / ("." + path.filename().string() + ".partial-" +
-                                                 std::to_string(getpid()));
-  // POSIX calls rather than an ofstream: the same system calls without its setup.
-  const int file = ::open(partial.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
-  if (file < 0) throw InputError("cannot write " + partial.string());
-  size_t written = 0;
-  while (written < bytes.size()) {
-    const ssize_t n = ::write(file, bytes.data() + written, bytes.size() - written);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    written += static_cast<size_t>(n);
-  }
-  if (::close(file) != 0 || written != bytes.size()) {
-    std::error_code ignored;
-    fs::remove(partial, ignored);
-    throw InputError("cannot write " + partial.string());
-  }
-  std::error_code error;
-  fs::rename(partial, path, error);
-  if (error) {
-    fs::remove(partial, error);
-    throw InputError("cannot write " + path.string());
-  }
+  AtomicFile file(path);
+  file.Append(bytes);
+  file.Commit();
 }
 
 // sensor: SensorProfileJson(config.sensor), parsed once per job.
@@ -312,7 +358,8 @@ DatasetSummary FinalizeDataset(const fs::path& dir, bool verify_files) {
                      std::to_string(count) + " items not made yet:" + missing +
                      (missing_count > 10 ? " ..." : "") + " (run the missing shards)");
   }
-  std::string manifest, annotations;
+  // Streamed to their files: the annotations of a large dataset need not fit in memory.
+  AtomicFile manifest(dir / "manifest.jsonl"), annotations(dir / "annotations.jsonl");
   internal::DatasetChecksumStream sum;
   for (std::uint64_t i = 0; i < count; ++i) {
     const json& line = items[i];
@@ -326,12 +373,12 @@ DatasetSummary FinalizeDataset(const fs::path& dir, bool verify_files) {
                          ": checksum does not match the manifest (damaged or changed)");
       }
     }
-    manifest += line.dump() + "\n";
-    annotations +=
-        internal::ReadWholeFile(dir / line.at("annotation").at("path").get<std::string>());
+    manifest.Append(line.dump() + "\n");
+    annotations.Append(
+        internal::ReadWholeFile(dir / line.at("annotation").at("path").get<std::string>()));
   }
-  WriteAtomically(dir / "manifest.jsonl", manifest);
-  WriteAtomically(dir / "annotations.jsonl", annotations);
+  manifest.Commit();
+  annotations.Commit();
   RemoveStrayTemporaries(dir);
   return {count, sum.Hex()};
 }

@@ -12,7 +12,11 @@ namespace handloop::sim::internal {
 std::string ReadWholeFile(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw InputError("cannot read " + file.string());
-  std::string text(std::istreambuf_iterator<char>(in), {});
+  // In blocks, not character by character: finalizing a dataset reads every
+  // item's annotation back.
+  std::string text;
+  char block[65536];
+  while (in.read(block, sizeof block) || in.gcount() > 0) text.append(block, in.gcount());
   if (in.bad()) throw InputError("cannot read " + file.string());
   return text;
 }
