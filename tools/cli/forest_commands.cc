@@ -74,27 +74,57 @@ void WriteForest(const tracker::DecisionForest& forest, const fs::path& file) {
   WriteTextFileAtomically(file, forest.Serialize());
 }
 
-// confusion[truth][predicted] over the foreground pixels (depth in the working volume).
-using Confusion = std::vector<std::vector<long>>;
+// Where a hand pixel lies in its truth labels: inside its part, next to another part
+// (one of its 8 neighbours), or on the hand's outline (a neighbour not hand).
+enum class HandPlace { kInterior, kPartBorder, kOutline };
+constexpr int kHandPlaces = 3;
 
-Confusion Count(const tracker::DecisionForest& forest,
-                const std::vector<tracker::ForestImage>& items,
-                const std::vector<cv::Mat>& predicted) {
-  Confusion confusion(tracker::kForestLabels, std::vector<long>(tracker::kForestLabels, 0));
+HandPlace PlaceOf(const cv::Mat& labels, int x, int y) {
+  const int part = labels.at<std::uint8_t>(y, x);
+  HandPlace place = HandPlace::kInterior;
+  for (int ny = std::max(0, y - 1); ny <= std::min(labels.rows - 1, y + 1); ++ny) {
+    for (int nx = std::max(0, x - 1); nx <= std::min(labels.cols - 1, x + 1); ++nx) {
+      const int other = labels.at<std::uint8_t>(ny, nx);
+      if (other == 0) return HandPlace::kOutline;
+      if (other != part) place = HandPlace::kPartBorder;
+    }
+  }
+  return place;
+}
+
+// Over the foreground pixels (depth in the working volume): confusion[truth][predicted],
+// and the hand pixels' {count, right} by place.
+struct EvalCounts {
+  std::vector<std::vector<long>> confusion = std::vector<std::vector<long>>(
+      tracker::kForestLabels, std::vector<long>(tracker::kForestLabels, 0));
+  long by_place[kHandPlaces][2] = {};
+};
+
+EvalCounts Count(const tracker::DecisionForest& forest,
+                 const std::vector<tracker::ForestImage>& items,
+                 const std::vector<cv::Mat>& predicted) {
+  EvalCounts counts;
   for (size_t i = 0; i < items.size(); ++i) {
     for (int y = 0; y < predicted[i].rows; ++y) {
       for (int x = 0; x < predicted[i].cols; ++x) {
         const int z = items[i].depth.at<std::uint16_t>(y, x);
         if (z < forest.config().min_depth_mm || z > forest.config().max_depth_mm) continue;
-        ++confusion[items[i].labels.at<std::uint8_t>(y, x)][predicted[i].at<std::uint8_t>(y, x)];
+        const int truth = items[i].labels.at<std::uint8_t>(y, x);
+        const int guess = predicted[i].at<std::uint8_t>(y, x);
+        ++counts.confusion[truth][guess];
+        if (truth == 0) continue;
+        long* place = counts.by_place[static_cast<int>(PlaceOf(items[i].labels, x, y))];
+        ++place[0];
+        place[1] += truth == guess ? 1 : 0;
       }
     }
   }
-  return confusion;
+  return counts;
 }
 
-void PrintConfusion(const Confusion& confusion, size_t images,
-                    const tracker::ForestTrainingConfig& config) {
+void PrintCounts(const EvalCounts& counts, size_t images,
+                 const tracker::ForestTrainingConfig& config) {
+  const auto& confusion = counts.confusion;
   long hand = 0, hand_right = 0, all = 0, all_right = 0;
   for (int truth = 0; truth < tracker::kForestLabels; ++truth) {
     for (int guess = 0; guess < tracker::kForestLabels; ++guess) {
@@ -111,6 +141,15 @@ void PrintConfusion(const Confusion& confusion, size_t images,
       "(truth 1-12)\n",
       images, all, config.min_depth_mm, config.max_depth_mm, hand);
   std::printf("eval-forest: hand-part accuracy (truth 1-12) %.2f%%\n", percent(hand_right, hand));
+  const char* const place_names[kHandPlaces] = {"inside a part", "at a part border",
+                                                "on the hand's outline"};
+  std::printf("eval-forest: hand-part accuracy by where the pixel lies in the truth:");
+  for (int place = 0; place < kHandPlaces; ++place) {
+    std::printf("%s %s %.2f%% (%ld pixels)", place == 0 ? "" : ",", place_names[place],
+                percent(counts.by_place[place][1], counts.by_place[place][0]),
+                counts.by_place[place][0]);
+  }
+  std::printf("\n");
   std::printf("eval-forest: foreground accuracy (truth 0-12) %.2f%%\n", percent(all_right, all));
   std::printf(
       "confusion (rows: truth 0-12, columns: predicted 0-12), %% of the row; (pixels in the "
@@ -367,8 +406,7 @@ Command AddEvalForestCommand(CLI::App& parent) {
         std::vector<cv::Mat> predicted(items.size());
         RunInParallel(items.size(), options->threads,
                       [&](size_t i) { predicted[i] = forest.Classify(items[i].depth); });
-        const Confusion confusion = Count(forest, items, predicted);
-        PrintConfusion(confusion, items.size(), forest.config());
+        PrintCounts(Count(forest, items, predicted), items.size(), forest.config());
         for (size_t i = 0; i < items.size() && !options->overlays.empty() && i < 4; ++i) {
           fs::create_directories(options->overlays);
           cv::Mat colours, truth_colours, both;

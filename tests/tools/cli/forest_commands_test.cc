@@ -5,6 +5,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
+#include <string>
 
 #include "tests/sim/test_hands.h"
 #include "tests/tools/cli/cli_runner.h"
@@ -18,6 +20,33 @@ using ::testing::HasSubstr;
 using testing::ReadText;
 using Result = testing::CliResult;
 using testing::RunHandloop;
+
+// eval-forest's hand pixels by place (inside a part, at a part border, on the outline)
+// partition the hand pixels, and their right pixels are the hand-part accuracy's.
+void ExpectPlacesAddUpToTheHand(const std::string& output) {
+  std::smatch hand, places;
+  ASSERT_TRUE(
+      std::regex_search(output, hand,
+                        std::regex(R"((\d+) of them hand \(truth 1-12\)\n.*accuracy \(truth )"
+                                   R"(1-12\) ([0-9.]+)%)")))
+      << output;
+  ASSERT_TRUE(std::regex_search(
+      output, places,
+      std::regex(R"(inside a part ([0-9.]+)% \((\d+) pixels\), at a part border ([0-9.]+)% )"
+                 R"(\((\d+) pixels\), on the hand's outline ([0-9.]+)% \((\d+) pixels\))")))
+      << output;
+  long pixels = 0;
+  double right = 0.0;
+  for (int place = 0; place < 3; ++place) {
+    const long count = std::stol(places[2 + 2 * place]);
+    pixels += count;
+    right += std::stod(places[1 + 2 * place]) / 100.0 * count;
+    EXPECT_GT(count, 0) << "place " << place;
+  }
+  EXPECT_EQ(pixels, std::stol(hand[1]));
+  // The percentages are printed to 0.005: the recomposed accuracy is that close.
+  EXPECT_NEAR(100.0 * right / pixels, std::stod(hand[2]), 0.01);
+}
 
 TEST(ForestCommandsTest, TreesTrainedApartMergeIntoTheForestTrainedAtOnce) {
   const fs::path dir = sim::testing::FreshTempDir("forest_commands");
@@ -50,6 +79,7 @@ TEST(ForestCommandsTest, TreesTrainedApartMergeIntoTheForestTrainedAtOnce) {
                        " --overlays " + (dir / "overlays").string());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   EXPECT_THAT(result.output, HasSubstr("hand-part accuracy (truth 1-12)"));
+  ExpectPlacesAddUpToTheHand(result.output);
   EXPECT_THAT(result.output, HasSubstr("foreground accuracy (truth 0-12)"));
   EXPECT_THAT(result.output, HasSubstr("confusion"));
   EXPECT_TRUE(fs::is_regular_file(dir / "overlays" / "overlay_00.png"));
