@@ -43,9 +43,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
-# xxHash (the dataset manifest's checksums): Debian ships no CMake package for it.
-find_path(XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
-find_library(XXHASH_LIBRARY xxhash REQUIRED)
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+find_package(xxhash REQUIRED)  # cmake/Findxxhash.cmake: Debian ships no CMake package
 # PCL (handloop dataset --pcd): its headers and two libraries, found directly. Debian's
 # PCLConfig.cmake asks VTK for every component, and VTK::mpi then needs MPI's targets.
 find_path(PCL_INCLUDE_DIR pcl/point_types.h PATH_SUFFIXES pcl-1.13 REQUIRED)
@@ -77,6 +76,6 @@ configure_package_config_file(cmake/handloopConfig.cmake.in
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/handloopConfigVersion.cmake
   COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/handloopConfig.cmake
-  ${CMAKE_CURRENT_BINARY_DIR}/handloopConfigVersion.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/handloopConfigVersion.cmake cmake/Findxxhash.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/handloop)
 install(DIRECTORY meshes/ DESTINATION ${CMAKE_INSTALL_DATADIR}/handloop/meshes)

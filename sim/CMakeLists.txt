@@ -43,7 +43,7 @@ target_link_libraries(handloop_sim
   PUBLIC Eigen3::Eigen opencv_core
   PRIVATE embree nlohmann_json::nlohmann_json opencv_imgproc assimp::assimp yaml-cpp
           VTK::CommonCore VTK::CommonDataModel VTK::FiltersCore Threads::Threads PNG::PNG
-          ${XXHASH_LIBRARY})
+          xxhash::xxhash)
 
 install(TARGETS handloop_sim EXPORT handloopTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

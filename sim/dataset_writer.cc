@@ -33,8 +33,8 @@ std::string ItemName(std::uint64_t index) {
 
 std::string Checksum(const std::string& bytes) { return internal::DatasetChecksum(bytes); }
 
-// A file written to a temporary sibling and renamed onto path by Commit: path is
-// whole or absent. Without a Commit the temporary file is removed.
+// A file written to a temporary sibling and renamed onto path by Rename: path is
+// whole or absent. Without a Rename the temporary file is removed.
 class AtomicFile {
  public:
   explicit AtomicFile(const fs::path& path)
@@ -42,20 +42,20 @@ class AtomicFile {
         partial_(path.parent_path() /
                  ("." + path.filename().string() + ".partial-" + std::to_string(getpid()))) {
     // POSIX calls rather than an ofstream: the same system calls without its setup.
-    file_ = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0666);
+    file_ = ::open(partial_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (file_ < 0) throw InputError("cannot write " + partial_.string());
   }
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
   ~AtomicFile() {
     if (file_ >= 0) ::close(file_);
-    if (!committed_) {
+    if (!renamed_) {
       std::error_code ignored;
       fs::remove(partial_, ignored);
     }
   }
 
-  // Short texts are gathered (finalizing appends two an item), long ones written.
+  // Gathered into a buffer: finalizing appends two short texts an item.
   void Append(const std::string& bytes) {
     if (buffer_.size() + bytes.size() > kBufferBytes) Flush();
     if (bytes.size() >= kBufferBytes) {
@@ -65,26 +65,39 @@ class AtomicFile {
     }
   }
 
-  void Commit() {
+  // Written at once, after what was appended.
+  void Write(const std::string& bytes) {
+    Flush();
+    WriteAll(bytes);
+  }
+
+  // Flushes and closes the temporary file; call before Rename to rename several
+  // files only once all of them are written.
+  void Close() {
+    if (file_ < 0) return;
     Flush();
     const int file = file_;
     file_ = -1;
     if (::close(file) != 0) throw InputError("cannot write " + partial_.string());
+  }
+
+  void Rename() {
+    Close();
     std::error_code error;
     fs::rename(partial_, path_, error);
     if (error) throw InputError("cannot write " + path_.string());
-    committed_ = true;
+    renamed_ = true;
   }
 
  private:
   static constexpr size_t kBufferBytes = 64 * 1024;
 
   void Flush() {
-    Write(buffer_);
+    WriteAll(buffer_);
     buffer_.clear();
   }
 
-  void Write(const std::string& bytes) {
+  void WriteAll(const std::string& bytes) {
     size_t written = 0;
     while (written < bytes.size()) {
       const ssize_t n = ::write(file_, bytes.data() + written, bytes.size() - written);
@@ -97,13 +110,13 @@ class AtomicFile {
   fs::path path_, partial_;
   std::string buffer_;
   int file_ = -1;
-  bool committed_ = false;
+  bool renamed_ = false;
 };
 
 void WriteAtomically(const fs::path& path, const std::string& bytes) {
   AtomicFile file(path);
-  file.Append(bytes);
-  file.Commit();
+  file.Write(bytes);
+  file.Rename();
 }
 
 // sensor: SensorProfileJson(config.sensor), parsed once per job.
@@ -152,13 +165,19 @@ json ReadIdentity(const fs::path& file) {
   } catch (const json::exception& error) {
     throw InputError(file.string() + ": not JSON: " + error.what());
   }
-  // Directories from before the key list FNV-1a checksums.
-  const json checksums =
-      identity.is_object() ? identity.value("checksums", json("fnv1a64")) : json();
-  if (checksums != internal::kDatasetChecksumKey) {
-    throw InputError(file.string() + ": a dataset whose manifests carry " + checksums.dump() +
-                     " checksums, made by an earlier handloop (this one reads \"" +
-                     internal::kDatasetChecksumKey + "\"); regenerate it into a new --out");
+  if (!identity.is_object()) throw InputError(file.string() + ": not a dataset's identity");
+  const auto checksums = identity.find("checksums");
+  if (checksums == identity.end()) {
+    throw InputError(file.string() +
+                     ": a dataset made by an earlier handloop, whose manifests carry FNV-1a "
+                     "checksums (this one reads \"" +
+                     std::string(internal::kDatasetChecksumKey) +
+                     "\"); regenerate it into a new --out");
+  }
+  if (*checksums != internal::kDatasetChecksumKey) {
+    throw InputError(file.string() + ": a dataset whose manifests carry " + checksums->dump() +
+                     " checksums, which this handloop does not read (it reads \"" +
+                     internal::kDatasetChecksumKey + "\"); use a new --out");
   }
   return identity;
 }
@@ -377,8 +396,12 @@ DatasetSummary FinalizeDataset(const fs::path& dir, bool verify_files) {
     annotations.Append(
         internal::ReadWholeFile(dir / line.at("annotation").at("path").get<std::string>()));
   }
-  manifest.Commit();
-  annotations.Commit();
+  // manifest.jsonl marks a finalized dataset (train-forest and eval-forest read it):
+  // it is renamed last, once both files are whole.
+  manifest.Close();
+  annotations.Close();
+  annotations.Rename();
+  manifest.Rename();
   RemoveStrayTemporaries(dir);
   return {count, sum.Hex()};
 }

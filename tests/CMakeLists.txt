@@ -89,6 +89,7 @@ add_executable(cli_test ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/cli_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/ablation_command_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/staged_directory_test.cc
   ${PROJECT_SOURCE_DIR}/tools/cli/staged_directory.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/tools/cli/hand_places_test.cc ${PROJECT_SOURCE_DIR}/tools/cli/hand_places.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/meshes/committed_meshes_test.cc ${CMAKE_CURRENT_SOURCE_DIR}/sim/test_hands.cc)
 target_include_directories(cli_test PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cli_test PRIVATE handloop_sim GTest::gtest_main GTest::gmock

@@ -4,6 +4,7 @@
 
 #include <cstdio>
 #include <new>
+#include <stdexcept>
 
 namespace handloop::sim::internal {
 namespace {
@@ -33,7 +34,10 @@ DatasetChecksumStream::DatasetChecksumStream() : state_(std::make_unique<State>(
 DatasetChecksumStream::~DatasetChecksumStream() = default;
 
 void DatasetChecksumStream::Text(const std::string& text) {
-  XXH3_64bits_update(state_->xxh3, text.c_str(), text.size() + 1);
+  // XXH_ERROR only for a null state or a null input with a length, neither possible here.
+  if (XXH3_64bits_update(state_->xxh3, text.c_str(), text.size() + 1) != XXH_OK) {
+    throw std::logic_error("XXH3_64bits_update failed");
+  }
 }
 
 std::string DatasetChecksumStream::Hex() const { return HexOf(XXH3_64bits_digest(state_->xxh3)); }

@@ -4,8 +4,6 @@
 #ifndef HANDLOOP_SIM_INTERNAL_DATASET_CHECKSUM_H_
 #define HANDLOOP_SIM_INTERNAL_DATASET_CHECKSUM_H_
 
-#include <cstddef>
-#include <cstdint>
 #include <memory>
 #include <string>
 

@@ -12,6 +12,8 @@ TEST(DatasetChecksumTest, IsXxh3OnKnownVectors) {
   EXPECT_EQ(DatasetChecksum(""), "xxh3:2d06800538d394c2");
   EXPECT_EQ(DatasetChecksum("a"), "xxh3:e6c632b61e964e1f");
   EXPECT_EQ(DatasetChecksum("abc"), "xxh3:78af5f94892f3950");
+  // Past XXH3's short-input paths: an item's size.
+  EXPECT_EQ(DatasetChecksum(std::string(230000, '\0')), "xxh3:837b6321577d169a");
 }
 
 TEST(DatasetChecksumTest, TellsApartBuffersThatDifferInOneByteOrInLength) {

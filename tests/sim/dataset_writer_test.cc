@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -36,6 +37,12 @@ DatasetJob Job(const fs::path& out, int shard, int shards, int threads) {
   job.shard_count = shards;
   job.threads = threads;
   return job;
+}
+
+std::string ReadAll(const fs::path& file) {
+  std::stringstream text;
+  text << std::ifstream(file, std::ios::binary).rdbuf();
+  return text.str();
 }
 
 std::vector<std::string> Lines(const fs::path& file) {
@@ -111,21 +118,42 @@ TEST(DatasetWriterTest, RefusesAnotherConfigMissingItemsAndChangedFiles) {
   FinalizeDataset(dir, true);
   std::ofstream(dir / "labels" / "00000007.png", std::ios::app) << "x";
   EXPECT_NO_THROW(FinalizeDataset(dir, false));  // without verify, checksums are trusted
+  const std::string manifest = ReadAll(dir / "manifest.jsonl");
   try {
     FinalizeDataset(dir, true);
     FAIL() << "missed a changed file";
   } catch (const InputError& error) {
     EXPECT_THAT(error.what(), HasSubstr("00000007.png: checksum does not match"));
   }
+  // The refused finalizing left the finalized files as they were, and no temporary.
+  EXPECT_EQ(ReadAll(dir / "manifest.jsonl"), manifest);
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+    EXPECT_EQ(entry.path().filename().string().find(".partial-"), std::string::npos)
+        << entry.path();
+  }
 }
 
-TEST(DatasetWriterTest, RefusesToResumeOrFinalizeADirectoryWithOlderChecksums) {
+TEST(DatasetWriterTest, FinalizingJoinsTheAnnotationsInItemOrderByteForByte) {
+  const fs::path dir = testing::FreshTempDir("dataset_annotations");
+  RunDatasetJob(Generator(), Job(dir, 1, 1, 2));
+  FinalizeDataset(dir, false);
+  std::string joined;
+  for (int item = 0; item < kCount; ++item) {
+    char name[32];
+    std::snprintf(name, sizeof name, "annotations/%08d.json", item);
+    joined += ReadAll(dir / name);
+  }
+  // Larger than the finalizing's 64 KB buffer, so it is flushed on the way.
+  EXPECT_GT(joined.size(), 64u * 1024u);
+  EXPECT_EQ(ReadAll(dir / "annotations.jsonl"), joined);
+  EXPECT_EQ(Lines(dir / "manifest.jsonl").size(), static_cast<size_t>(kCount));
+}
+
+TEST(DatasetWriterTest, RefusesToResumeOrFinalizeADirectoryOfOtherChecksums) {
   const fs::path dir = testing::FreshTempDir("dataset_old_checksums");
   RunDatasetJob(Generator(), Job(dir, 1, 1, 1));
   // dataset.json as a build from before XXH3 wrote it: no "checksums" key.
-  std::stringstream text;
-  text << std::ifstream(dir / "dataset.json").rdbuf();
-  std::string identity = text.str();
+  std::string identity = ReadAll(dir / "dataset.json");
   const size_t key = identity.find("\"checksums\"");
   ASSERT_NE(key, std::string::npos);
   identity.erase(key, identity.find('\n', key) + 1 - key);
@@ -139,9 +167,19 @@ TEST(DatasetWriterTest, RefusesToResumeOrFinalizeADirectoryWithOlderChecksums) {
       }
       FAIL() << (resume ? "resumed" : "finalized") << " a dataset with FNV-1a manifests";
     } catch (const InputError& error) {
-      EXPECT_THAT(error.what(), HasSubstr("dataset.json: a dataset whose manifests carry "
-                                          "\"fnv1a64\" checksums"));
+      EXPECT_THAT(error.what(), HasSubstr("dataset.json: a dataset made by an earlier "
+                                          "handloop, whose manifests carry FNV-1a checksums"));
     }
+  }
+  // A kind this build does not know (a later one's, say).
+  std::ofstream(dir / "dataset.json", std::ios::trunc)
+      << "{\"checksums\": \"sha256\", \"count\": 24}\n";
+  try {
+    FinalizeDataset(dir, false);
+    FAIL() << "finalized a dataset of unknown checksums";
+  } catch (const InputError& error) {
+    EXPECT_THAT(error.what(), HasSubstr("manifests carry \"sha256\" checksums, which this "
+                                        "handloop does not read"));
   }
 }
 

@@ -16,6 +16,7 @@
 #include "sim/png_files.h"
 #include "sim/preview.h"
 #include "tools/cli/commands.h"
+#include "tools/cli/hand_places.h"
 #include "tools/cli/parallel_runs.h"
 #include "tools/cli/text_files.h"
 #include "tracker/decision_forest.h"
@@ -74,30 +75,15 @@ void WriteForest(const tracker::DecisionForest& forest, const fs::path& file) {
   WriteTextFileAtomically(file, forest.Serialize());
 }
 
-// Where a hand pixel lies in its truth labels: inside its part, next to another part
-// (one of its 8 neighbours), or on the hand's outline (a neighbour not hand).
-enum class HandPlace { kInterior, kPartBorder, kOutline };
-constexpr int kHandPlaces = 3;
-
-HandPlace PlaceOf(const cv::Mat& labels, int x, int y) {
-  const int part = labels.at<std::uint8_t>(y, x);
-  HandPlace place = HandPlace::kInterior;
-  for (int ny = std::max(0, y - 1); ny <= std::min(labels.rows - 1, y + 1); ++ny) {
-    for (int nx = std::max(0, x - 1); nx <= std::min(labels.cols - 1, x + 1); ++nx) {
-      const int other = labels.at<std::uint8_t>(ny, nx);
-      if (other == 0) return HandPlace::kOutline;
-      if (other != part) place = HandPlace::kPartBorder;
-    }
-  }
-  return place;
-}
-
 // Over the foreground pixels (depth in the working volume): confusion[truth][predicted],
-// and the hand pixels' {count, right} by place.
+// and the hand pixels and the right ones by place.
 struct EvalCounts {
   std::vector<std::vector<long>> confusion = std::vector<std::vector<long>>(
       tracker::kForestLabels, std::vector<long>(tracker::kForestLabels, 0));
-  long by_place[kHandPlaces][2] = {};
+  struct Place {
+    long pixels = 0, right = 0;
+  };
+  Place by_place[kHandPlaces];
 };
 
 EvalCounts Count(const tracker::DecisionForest& forest,
@@ -113,9 +99,10 @@ EvalCounts Count(const tracker::DecisionForest& forest,
         const int guess = predicted[i].at<std::uint8_t>(y, x);
         ++counts.confusion[truth][guess];
         if (truth == 0) continue;
-        long* place = counts.by_place[static_cast<int>(PlaceOf(items[i].labels, x, y))];
-        ++place[0];
-        place[1] += truth == guess ? 1 : 0;
+        EvalCounts::Place& place =
+            counts.by_place[static_cast<int>(PlaceOf(items[i].labels, x, y))];
+        ++place.pixels;
+        place.right += truth == guess ? 1 : 0;
       }
     }
   }
@@ -146,8 +133,8 @@ void PrintCounts(const EvalCounts& counts, size_t images,
   std::printf("eval-forest: hand-part accuracy by where the pixel lies in the truth:");
   for (int place = 0; place < kHandPlaces; ++place) {
     std::printf("%s %s %.2f%% (%ld pixels)", place == 0 ? "" : ",", place_names[place],
-                percent(counts.by_place[place][1], counts.by_place[place][0]),
-                counts.by_place[place][0]);
+                percent(counts.by_place[place].right, counts.by_place[place].pixels),
+                counts.by_place[place].pixels);
   }
   std::printf("\n");
   std::printf("eval-forest: foreground accuracy (truth 0-12) %.2f%%\n", percent(all_right, all));

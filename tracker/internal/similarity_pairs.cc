@@ -7,11 +7,15 @@
 #include "tracker/gaussian_overlap.h"
 #include "tracker/internal/gaussian_row.h"
 #include "tracker/internal/simd_target.h"
-#include "tracker/internal/similarity_pair_steps.h"
 #include "tracker/internal/vec2.h"
 #if HANDLOOP_SIMD_AVX2
 #include "tracker/internal/vec4.h"
 #endif
+
+// The per-span kernels, in a fragment of this file (read it for what it says).
+#define HANDLOOP_TRACKER_INTERNAL_SIMILARITY_PAIRS_CC_
+#include "tracker/internal/similarity_pair_steps.inc"
+#undef HANDLOOP_TRACKER_INTERNAL_SIMILARITY_PAIRS_CC_
 
 // Compiled once per instruction set (simd_target.h).
 namespace handloop::tracker::internal::HANDLOOP_SIMD_TARGET {

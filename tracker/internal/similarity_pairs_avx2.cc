@@ -1,7 +1,8 @@
 // The AVX2 build of the pair loops (simd_target.h): gaussian_row.cc and
 // similarity_pairs.cc again, in namespace internal::avx2, every function of theirs
 // compiled for AVX2 (without FMA) by a target region. The headers they use are included
-// first, outside the region, so that their inline functions stay baseline code: the
+// first, outside the region (not similarity_pairs.cc's fragment similarity_pair_steps.inc,
+// which it includes inside), so that their inline functions stay baseline code: the
 // linker keeps one copy of such a function for the whole program, which must run on
 // any x86-64 CPU (tests/tracker/internal/similarity_pairs_avx2_test.sh checks it).
 #define HANDLOOP_SIMD_AVX2 1

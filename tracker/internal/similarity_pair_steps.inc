@@ -1,10 +1,14 @@
 // The per-span kernels of E_sim's vectorized pair loops (similarity_pairs.h): one
 // model Gaussian's constants, the exponents of a span, and the pairs of a span two
 // (with AVX2 four) at a time, for levels of one image sigma (uniform) or of many.
-// Included by similarity_pairs.cc alone, so compiled once per instruction set with it
-// (simd_target.h): everything here has internal linkage in the target's namespace.
-#ifndef HANDLOOP_TRACKER_INTERNAL_SIMILARITY_PAIR_STEPS_H_
-#define HANDLOOP_TRACKER_INTERNAL_SIMILARITY_PAIR_STEPS_H_
+//
+// A fragment of similarity_pairs.cc, not a header: included by it alone, once per
+// instruction set (simd_target.h), and so inside similarity_pairs_avx2.cc's target
+// region. Hence no include guard, and its functions' internal linkage in the target's
+// namespace. Never include it before that region.
+#ifndef HANDLOOP_TRACKER_INTERNAL_SIMILARITY_PAIRS_CC_
+#error "similarity_pair_steps.inc is part of similarity_pairs.cc; include it from there only"
+#endif
 
 #include <cmath>
 
@@ -321,5 +325,3 @@ const double* UniformSpanPairs(const GaussianGrid& grid, const Span& span, const
 
 }  // namespace
 }  // namespace handloop::tracker::internal::HANDLOOP_SIMD_TARGET
-
-#endif  // HANDLOOP_TRACKER_INTERNAL_SIMILARITY_PAIR_STEPS_H_
