@@ -4,7 +4,8 @@
 #   ci/forest.sh [BUILD_DIR] [--eval] [--force] [--print-stamp]
 # BUILD_DIR (default build) holds tools/handloop. The inputs are the dataset config
 # scenarios/forest/train.yaml, the settings scenarios/forest/default.conf, the model
-# format version and the training sources; their hash is the stamp
+# format version, the training sources and the checksum of the data's first items;
+# their hash is the stamp
 # BUILD/models/default.forest.stamp, and the forest is kept while the stamp matches.
 # --force retrains anyway; --eval also generates scenarios/forest/heldout.yaml and
 # writes eval-forest's figures to BUILD/models/default.eval.txt. Model and stamp are
@@ -39,8 +40,24 @@ if [ -z "$version" ]; then
   echo "ci/forest.sh: no kVersion in tracker/decision_forest_io.cc" >&2
   exit 2
 fi
-stamp=$( (echo "format $version"; cat scenarios/forest/train.yaml "$conf" \
-  tracker/decision_forest_training.cc tracker/internal/forest_feature.h) | sha256sum | cut -d' ' -f1)
+# The data's own checksum too (its first 64 items, which are those of the training
+# set: an item is a pure function of the config, the seed and its index), so that any
+# change of the simulator's output retrains, whatever source file it came from.
+probe=$(mktemp -d)
+trap 'rm -rf "$probe"' EXIT
+if ! "$handloop" dataset --config scenarios/forest/train.yaml --count 64 --out "$probe/data" \
+  --threads "$(nproc)" >"$probe/log" 2>&1; then
+  echo "ci/forest.sh: generating the stamp's 64 probe items failed:" >&2
+  tail -n 5 "$probe/log" >&2
+  exit 1
+fi
+data_checksum=$(grep -o 'checksum [a-z0-9]*:[0-9a-f]*' "$probe/log") || {
+  echo "ci/forest.sh: no checksum in the probe's output ($probe/log)" >&2
+  exit 1
+}
+stamp=$( (echo "format $version"; echo "data $data_checksum"; cat scenarios/forest/train.yaml \
+  "$conf" tracker/decision_forest_training.cc tracker/internal/forest_feature.h) |
+  sha256sum | cut -d' ' -f1)
 if [ "$print_stamp" = 1 ]; then
   echo "$stamp"
   exit 0
