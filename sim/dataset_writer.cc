@@ -59,7 +59,7 @@ class AtomicFile {
   void Append(const std::string& bytes) {
     if (buffer_.size() + bytes.size() > kBufferBytes) Flush();
     if (bytes.size() >= kBufferBytes) {
-      Write(bytes);
+      WriteAll(bytes);  // the buffer was flushed above
     } else {
       buffer_ += bytes;
     }
